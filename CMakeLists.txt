@@ -1,0 +1,51 @@
+cmake_minimum_required(VERSION 3.25)
+project(demix VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(DEMIX_NATIVE "Optimise for the building machine's CPU (-march=native)" ON)
+option(DEMIX_BUILD_TESTS "Build the test suite" ON)
+option(DEMIX_BUILD_BENCH "Build the benchmarks" ON)
+
+find_package(OpenMP REQUIRED)
+find_package(fmt REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# Warnings everywhere. -ffp-contract=off: no fused multiply-add contraction,
+# so results do not depend on the instruction set the compiler picks.
+add_library(demix_warnings INTERFACE)
+target_compile_options(demix_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                                                -ffp-contract=off)
+if(DEMIX_NATIVE)
+  target_compile_options(demix_warnings INTERFACE -march=native)
+endif()
+
+# The engine library: core, contact laws, geometry, neighbour search,
+# integrators, scenario setup, analysis and I/O. The CLI is a thin layer on top.
+file(GLOB_RECURSE DEMIX_LIB_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/demix/*.cpp)
+add_library(demix_lib STATIC ${DEMIX_LIB_SOURCES})
+set_target_properties(demix_lib PROPERTIES OUTPUT_NAME demix)
+target_include_directories(demix_lib PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(demix_lib PUBLIC OpenMP::OpenMP_CXX fmt::fmt demix_warnings
+                               PRIVATE tomlplusplus::tomlplusplus)
+target_compile_definitions(demix_lib PRIVATE DEMIX_VERSION="${PROJECT_VERSION}"
+                                             DEMIX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(demix apps/demix/main.cpp)
+target_link_libraries(demix PRIVATE demix_lib CLI11::CLI11)
+set_target_properties(demix PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+if(DEMIX_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(DEMIX_BUILD_BENCH AND EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()
