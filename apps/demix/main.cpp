@@ -1,2 +1,104 @@
-// demix command line (being written: see issue 2).
-int main() { return 0; }
+// demix: the command line. A thin layer over the library: parse the
+// arguments, read the scenario, call the runner, map errors to exit codes.
+//
+//   demix run SCENARIO.toml [--out DIR] [--set k=v]... [--threads N] [--quiet] [--overwrite]
+//   demix validate SCENARIO.toml [--set k=v]...
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <exception>
+
+#include "demix/core/error.hpp"
+#include "demix/run/runner.hpp"
+#include "demix/scenario/scenario_json.hpp"
+#include "demix/scenario/setup.hpp"
+#include "demix/scenario/toml_reader.hpp"
+
+namespace {
+
+using namespace demix;
+
+int validate(const std::string& file, const std::vector<std::string>& sets) {
+  const Scenario sc = read_scenario_file(file, sets);
+  const Particles p = make_particles(sc);
+  const Derived d = derive(sc, p);
+  fmt::print("scenario      {}\n", file);
+  fmt::print("particles     {} (radius {:.4g} .. {:.4g} m){}\n", p.size(), d.radius_min, d.radius_max,
+             sc.particles.file.empty() ? ", placed at random" : fmt::format(", from {}", sc.particles.file));
+  fmt::print("contact law   {}: k_n = {:.6g} Pa, k_t = {:.6g} Pa, gamma_n = {:.6g} 1/s, gamma_t = {:.6g} 1/s\n",
+             sc.contact.model, d.k_n, d.k_t, d.gamma_n, d.gamma_t);
+  fmt::print("restitution   e = {:.6g} for a pair of radius {:.4g} m\n", d.restitution, d.reference_radius);
+  fmt::print("contact time  t_c = {:.6g} s (shortest)\n", d.contact_time);
+  fmt::print("time step     dt = {:.6g} s = t_c / {:.4g}{}\n", d.dt, d.contact_time / d.dt,
+             sc.simulation.dt ? "" : " (auto)");
+  fmt::print("damping       fastest rate {:.6g} 1/s: rate x dt = {:.3g} (stable up to {:g})\n", d.damping_rate,
+             d.damping_rate * d.dt, d.damping_limit);
+  fmt::print("steps         {} for {:g} s, a sample every {} steps\n", d.steps, sc.simulation.duration,
+             d.sample_every);
+  fmt::print("memory        about {:.1f} MB\n", double(d.memory_bytes) / 1e6);
+  fmt::print("resolved scenario and derived values:\n");
+  Json j = Json::object();
+  j["scenario"] = scenario_json(sc);
+  j["derived"] = derived_json(d);
+  fmt::print("{}", j.dump());
+  return kExitOk;
+}
+
+int run(const std::string& file, const std::vector<std::string>& sets, const RunOptions& opt) {
+  const Scenario sc = read_scenario_file(file, sets);
+  const Json summary = run_scenario(sc, opt);
+  if (!opt.quiet) fmt::print("done: outputs in {}\n", opt.out_dir.empty() ? sc.output.dir : opt.out_dir);
+  return kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"demix: discrete element simulation of granular matter"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", DEMIX_VERSION_STRING);
+
+  std::string file;
+  std::vector<std::string> sets;
+  RunOptions opt;
+
+  CLI::App* run_cmd = app.add_subcommand("run", "Run a scenario");
+  run_cmd->add_option("scenario", file, "Scenario file (TOML)")->required();
+  run_cmd->add_option("--out", opt.out_dir, "Output folder (default: the scenario's output.dir)");
+  run_cmd->add_option("--set", sets, "Override a scenario key: section.key=value (repeatable)");
+  run_cmd->add_option("--threads", opt.threads, "OpenMP threads (default: all cores)")
+      ->check(CLI::Range(1, 1024));
+  run_cmd->add_flag("--quiet", opt.quiet, "No progress display");
+  run_cmd->add_flag("--overwrite", opt.overwrite, "Replace the outputs of an earlier run in the folder");
+
+  CLI::App* validate_cmd = app.add_subcommand("validate", "Check a scenario and print what it resolves to");
+  validate_cmd->add_option("scenario", file, "Scenario file (TOML)")->required();
+  validate_cmd->add_option("--set", sets, "Override a scenario key: section.key=value (repeatable)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kExitBadInput;
+  }
+
+  try {
+    if (*run_cmd) return run(file, sets, opt);
+    if (*validate_cmd) return validate(file, sets);
+  } catch (const InputError& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return kExitBadInput;
+  } catch (const RunError& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return e.exit_code();
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return kExitFailure;
+  }
+  return kExitFailure;
+}

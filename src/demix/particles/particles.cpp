@@ -32,15 +32,18 @@ void Particles::permute(const std::vector<std::uint32_t>& new_to_old) {
     if (field.empty()) return;
     using Field = std::remove_reference_t<decltype(field)>;
     Field reordered(field.size());
-    for (std::size_t k = 0; k < new_to_old.size(); ++k) reordered[k] = field[new_to_old[k]];
+    for (std::size_t k = 0; k < new_to_old.size(); ++k)
+      reordered[k] = field[new_to_old[k]];
     field.swap(reordered);
   });
 }
 
 void Particles::set_gear_storage(bool enabled) {
   const std::size_t n = enabled ? size() : 0;
-  for (auto& d : x_deriv) d.assign(n, Vec3{});
-  for (auto& d : w_deriv) d.assign(n, Vec3{});
+  for (auto& d : x_deriv)
+    d.assign(n, Vec3{});
+  for (auto& d : w_deriv)
+    d.assign(n, Vec3{});
 }
 
 std::vector<std::uint32_t> Particles::order_by_id() const {
@@ -52,13 +55,15 @@ std::vector<std::uint32_t> Particles::order_by_id() const {
 
 double Particles::kinetic_energy() const {
   double e = 0.0;
-  for (std::size_t i = 0; i < size(); ++i) e += 0.5 * mass[i] * norm2(v[i]);
+  for (std::size_t i = 0; i < size(); ++i)
+    e += 0.5 * mass[i] * norm2(v[i]);
   return e;
 }
 
 double Particles::rotational_energy() const {
   double e = 0.0;
-  for (std::size_t i = 0; i < size(); ++i) e += 0.5 * norm2(w[i]) / inv_inertia[i];
+  for (std::size_t i = 0; i < size(); ++i)
+    e += 0.5 * norm2(w[i]) / inv_inertia[i];
   return e;
 }
 

@@ -1,0 +1,105 @@
+#include "demix/engine/simulation.hpp"
+
+#include <algorithm>
+
+namespace demix {
+
+Simulation::Simulation(Particles particles, WallSet walls, SimulationConfig config)
+    : particles_(std::move(particles)),
+      walls_(std::move(walls)),
+      config_(std::move(config)),
+      neighbors_(config_.skin) {
+  const bool gear = config_.integrator == IntegratorKind::kGear6;
+  particles_.set_gear_storage(gear);
+  place_bodies();
+  rebuild_if_needed();
+  evaluate_forces();
+  if (gear) {
+    const std::size_t n = particles_.size();
+    for (std::size_t i = 0; i < n; ++i)
+      gear6::start(particles_, i, config_.dt);
+  }
+}
+
+void Simulation::reset_clock(double t) {
+  time_origin_ = t;
+  steps_since_origin_ = 0;
+  place_bodies();
+}
+
+void Simulation::freeze_bodies(bool frozen) {
+  frozen_ = frozen;
+  place_bodies();
+}
+
+void Simulation::restore_clock(std::uint64_t steps, double time_origin,
+                               std::uint64_t steps_since_origin) {
+  steps_ = steps;
+  time_origin_ = time_origin;
+  steps_since_origin_ = steps_since_origin;
+  place_bodies();
+}
+
+void Simulation::place_bodies() {
+  walls_.set_time(time(), frozen_);
+}
+
+void Simulation::rebuild_if_needed() {
+  if (neighbors_.needs_rebuild(particles_, walls_)) neighbors_.rebuild(particles_, walls_);
+}
+
+void Simulation::evaluate_forces() {
+  stats_ = compute_forces(config_.law, particles_, neighbors_, walls_, config_.gravity, config_.dt);
+}
+
+void Simulation::step() {
+  const std::size_t n = particles_.size();
+  const double dt = config_.dt, inv_dt = 1.0 / dt;
+  const bool gear = config_.integrator == IntegratorKind::kGear6;
+
+  if (gear) {
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i)
+      gear6::predict(particles_, i, dt, inv_dt);
+  } else {
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i)
+      verlet::first_half(particles_, i, dt);
+  }
+  ++steps_;
+  ++steps_since_origin_;
+  place_bodies();
+  rebuild_if_needed();
+  evaluate_forces();
+  if (gear) {
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i)
+      gear6::correct(particles_, i, dt, inv_dt);
+  } else {
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i)
+      verlet::second_half(particles_, i, dt);
+  }
+}
+
+double Simulation::mean_relative_overlap() const {
+  const Particles& p = particles_;
+  const PairList& pl = neighbors_.pairs;
+  const WallList& wl = neighbors_.walls;
+  double sum = 0.0;
+  std::uint64_t count = 0;
+  for (std::uint32_t i = 0; i < p.size(); ++i) {
+    for (std::uint32_t e = pl.row_start[i]; e < pl.row_start[i + 1]; ++e) {
+      const std::uint32_t j = pl.partner[e];
+      const double h = p.radius[i] + p.radius[j] - norm(p.x[i] - p.x[j]);
+      if (h > 0.0) sum += h / std::min(p.radius[i], p.radius[j]), ++count;
+    }
+    for_each_wall_entry(p, i, wl, walls_,
+                        [&](std::uint32_t, const WallHit&, double h, bool accepted) {
+                          if (accepted) sum += h / p.radius[i], ++count;
+                        });
+  }
+  return count ? sum / double(count) : 0.0;
+}
+
+}  // namespace demix

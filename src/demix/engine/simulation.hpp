@@ -1,0 +1,82 @@
+// Simulation: particles, walls, neighbour search, contact law and integrator,
+// advanced one time step at a time. It knows nothing of scenario files or
+// output: the runner (src/demix/run) drives it, analysis reads it.
+//
+// One step (gear6):   predict -> place bodies at t + dt -> rebuild lists if
+//                     needed -> forces at the predicted state -> correct
+// One step (verlet):  kick + drift -> bodies -> rebuild? -> forces -> kick
+#pragma once
+
+#include <cstdint>
+
+#include "demix/contact/laws.hpp"
+#include "demix/engine/forces.hpp"
+#include "demix/geometry/walls.hpp"
+#include "demix/integrate/integrators.hpp"
+#include "demix/neighbor/neighbor_list.hpp"
+#include "demix/particles/particles.hpp"
+
+namespace demix {
+
+struct SimulationConfig {
+  double dt = 1e-5;               ///< s
+  Vec3 gravity{0.0, -9.81, 0.0};  ///< m/s^2
+  IntegratorKind integrator = IntegratorKind::kGear6;
+  double skin = 1e-3;  ///< neighbour-list skin, m
+  contact::ContactLaw law;
+};
+
+class Simulation {
+ public:
+  /// Takes the particles at time 0 and evaluates the initial forces.
+  Simulation(Particles particles, WallSet walls, SimulationConfig config);
+
+  /// Advances by one time step.
+  void step();
+
+  /// Simulated time, s. Bodies move with this clock unless frozen.
+  double time() const { return time_origin_ + double(steps_since_origin_) * config_.dt; }
+  /// Steps taken since construction (or the last restore).
+  std::uint64_t steps() const { return steps_; }
+  /// Restarts the clock at t (s): used when the production run starts at
+  /// t = 0 after the bed's preparation.
+  void reset_clock(double t);
+  /// While frozen, bodies stay at their t = 0 position, at rest.
+  void freeze_bodies(bool frozen);
+  bool bodies_frozen() const { return frozen_; }
+
+  const Particles& particles() const { return particles_; }
+  Particles& particles() { return particles_; }
+  const WallSet& walls() const { return walls_; }
+  const NeighborSearch& neighbors() const { return neighbors_; }
+  NeighborSearch& neighbors() { return neighbors_; }
+  const SimulationConfig& config() const { return config_; }
+  /// Statistics of the last force evaluation.
+  const ForceStats& last_forces() const { return stats_; }
+
+  /// Mean overlap over all current contacts relative to the smaller radius
+  /// (pairs) or the radius (walls); 0 without contacts. A serial pass.
+  double mean_relative_overlap() const;
+
+  /// For checkpoints: restores the clock of a saved run.
+  void restore_clock(std::uint64_t steps, double time_origin, std::uint64_t steps_since_origin);
+  double time_origin() const { return time_origin_; }
+  std::uint64_t steps_since_origin() const { return steps_since_origin_; }
+
+ private:
+  void place_bodies();
+  void rebuild_if_needed();
+  void evaluate_forces();
+
+  Particles particles_;
+  WallSet walls_;
+  SimulationConfig config_;
+  NeighborSearch neighbors_;
+  ForceStats stats_;
+  std::uint64_t steps_ = 0;
+  double time_origin_ = 0.0;
+  std::uint64_t steps_since_origin_ = 0;
+  bool frozen_ = false;
+};
+
+}  // namespace demix

@@ -1,0 +1,135 @@
+#include "demix/io/particle_csv.hpp"
+
+#include <fmt/format.h>
+
+#include <array>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <unordered_set>
+
+#include "demix/core/error.hpp"
+#include "demix/io/atomic_file.hpp"
+
+namespace demix {
+
+namespace {
+
+std::string trim(std::string s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  const auto e = s.find_last_not_of(" \t\r");
+  return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
+}
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  for (;;) {
+    const auto comma = line.find(',', start);
+    out.push_back(trim(line.substr(start, comma - start)));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+}  // namespace
+
+Particles read_particle_csv(const std::string& path, double density) {
+  std::ifstream in(path);
+  if (!in) throw InputError(fmt::format("{}: cannot open the particle file", path));
+  static constexpr std::array<const char*, 11> kColumns = {"id", "radius", "x",  "y",  "z", "vx",
+                                                           "vy", "vz",     "wx", "wy", "wz"};
+  std::string line;
+  std::size_t line_no = 0;
+  // Header: the columns in any order, all of them, nothing else.
+  std::array<int, 11> column{};
+  for (;;) {
+    if (!std::getline(in, line))
+      throw InputError(fmt::format("{}: the particle file is empty", path));
+    ++line_no;
+    if (!trim(line).empty()) break;
+  }
+  {
+    const auto names = split(line);
+    column.fill(-1);
+    for (std::size_t k = 0; k < names.size(); ++k) {
+      std::size_t c = 0;
+      while (c < kColumns.size() && names[k] != kColumns[c])
+        ++c;
+      if (c == kColumns.size())
+        throw InputError(fmt::format("{}:{}: unknown column \"{}\"; the header must be {}", path,
+                                     line_no, names[k], kParticleCsvHeader));
+      if (column[c] >= 0)
+        throw InputError(fmt::format("{}:{}: column \"{}\" given twice", path, line_no, names[k]));
+      column[c] = int(k);
+    }
+    for (std::size_t c = 0; c < kColumns.size(); ++c)
+      if (column[c] < 0)
+        throw InputError(fmt::format("{}:{}: missing column \"{}\"; the header must be {}", path,
+                                     line_no, kColumns[c], kParticleCsvHeader));
+  }
+
+  Particles p;
+  std::unordered_set<std::int64_t> ids;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (trim(line).empty()) continue;
+    const auto fields = split(line);
+    if (fields.size() != kColumns.size())
+      throw InputError(fmt::format("{}:{}: expected {} fields, found {}", path, line_no,
+                                   kColumns.size(), fields.size()));
+    std::array<double, 11> v{};
+    std::int64_t id = 0;
+    for (std::size_t c = 0; c < kColumns.size(); ++c) {
+      const std::string& f = fields[std::size_t(column[c])];
+      if (f.empty())
+        throw InputError(fmt::format("{}:{}: {} is empty", path, line_no, kColumns[c]));
+      char* end = nullptr;
+      errno = 0;
+      if (c == 0) {
+        id = std::strtoll(f.c_str(), &end, 10);
+        if (*end || errno == ERANGE)
+          throw InputError(fmt::format("{}:{}: id \"{}\" is not an integer", path, line_no, f));
+        continue;
+      }
+      v[c] = std::strtod(f.c_str(), &end);
+      if (*end || end == f.c_str())
+        throw InputError(
+            fmt::format("{}:{}: {} \"{}\" is not a number", path, line_no, kColumns[c], f));
+      if (!std::isfinite(v[c]))
+        throw InputError(
+            fmt::format("{}:{}: {} is {} (must be finite)", path, line_no, kColumns[c], f));
+    }
+    if (!(v[1] > 0.0))
+      throw InputError(
+          fmt::format("{}:{}: particle {} has radius {} (must be > 0)", path, line_no, id, v[1]));
+    if (!ids.insert(id).second)
+      throw InputError(fmt::format("{}:{}: particle id {} appears twice", path, line_no, id));
+    p.add(id, v[1], density, {v[2], v[3], v[4]}, {v[5], v[6], v[7]}, {v[8], v[9], v[10]});
+  }
+  if (in.bad()) throw InputError(fmt::format("{}: read error", path));
+  if (p.size() == 0)
+    throw InputError(fmt::format("{}: the particle file holds no particles", path));
+  return p;
+}
+
+std::string particle_csv(const Particles& p) {
+  fmt::memory_buffer out;
+  fmt::format_to(std::back_inserter(out), "{}\n", kParticleCsvHeader);
+  for (std::uint32_t i : p.order_by_id()) {
+    const Vec3 &x = p.x[i], &v = p.v[i], &w = p.w[i];
+    fmt::format_to(
+        std::back_inserter(out),
+        "{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n",
+        p.id[i], p.radius[i], x.x, x.y, x.z, v.x, v.y, v.z, w.x, w.y, w.z);
+  }
+  return fmt::to_string(out);
+}
+
+void write_particle_csv(const std::string& path, const Particles& p) {
+  write_file_atomically(path, particle_csv(p));
+}
+
+}  // namespace demix

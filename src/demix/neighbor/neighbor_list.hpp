@@ -1,0 +1,90 @@
+// Neighbour search: linked cells and Verlet lists with a skin.
+//
+// At a rebuild the particles are sorted by cell (so that neighbours are near
+// in memory), then two lists are built:
+//   - a half list of particle pairs (i < j) whose surfaces are closer than the
+//     skin, in CSR form, plus its transpose (for each j, the entries where it
+//     is the partner) so that forces can be gathered per particle in a fixed
+//     order, whatever the number of threads;
+//   - a list of (particle, wall element) pairs closer than the skin.
+// Each entry carries the tangential spring of its contact; springs survive
+// rebuilds and reorderings. The lists stay valid while no particle has moved
+// more than half the skin and no particle plus wall more than the skin.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "demix/geometry/walls.hpp"
+#include "demix/particles/particles.hpp"
+
+namespace demix {
+
+/// Particle pairs that may touch (half list, i < j), with contact history.
+struct PairList {
+  std::vector<std::uint32_t>
+      row_start;  ///< n + 1 offsets; entries of i are [row_start[i], row_start[i+1])
+  std::vector<std::uint32_t> partner;  ///< j of each entry, ascending within a row
+  std::vector<Vec3> spring;            ///< tangential spring, m; zero when not touching
+  /// Scratch of the force pass: force and torque on the partner j.
+  std::vector<Vec3> reaction_force, reaction_torque;
+  /// Transpose: entries where particle j is the partner are
+  /// col_entry[col_start[j] .. col_start[j+1]), ascending.
+  std::vector<std::uint32_t> col_start, col_entry;
+
+  std::size_t entries() const { return partner.size(); }
+};
+
+/// (particle, wall element) pairs that may touch, with contact history.
+struct WallList {
+  std::vector<std::uint32_t> row_start;
+  std::vector<std::uint32_t> element;  ///< ascending within a row
+  std::vector<Vec3> spring;
+
+  std::size_t entries() const { return element.size(); }
+};
+
+class NeighborSearch {
+ public:
+  explicit NeighborSearch(double skin = 1e-3) : skin_(skin) {}
+
+  double skin() const { return skin_; }
+
+  /// True when the lists may miss a contact: some particle moved more than
+  /// half the skin since the last build, or a particle and a body together
+  /// more than the skin. Always true before the first build.
+  bool needs_rebuild(const Particles& p, const WallSet& wall_set) const;
+
+  /// Largest distance a particle has moved since the last build, m.
+  double max_displacement(const Particles& p) const;
+
+  /// Sorts the particles by cell and rebuilds both lists, keeping the springs
+  /// of contacts that persist.
+  void rebuild(Particles& p, const WallSet& wall_set);
+
+  PairList pairs;
+  WallList walls;
+
+  std::uint64_t rebuilds() const { return rebuilds_; }
+  void set_rebuilds(std::uint64_t n) { rebuilds_ = n; }
+  const std::vector<Vec3>& reference_positions() const { return x_ref_; }
+  const std::vector<Vec3>& reference_body_offsets() const { return body_ref_; }
+  /// Restores the reference state of a checkpoint (lists are restored directly).
+  void set_reference(std::vector<Vec3> x_ref, std::vector<Vec3> body_ref) {
+    x_ref_ = std::move(x_ref);
+    body_ref_ = std::move(body_ref);
+    built_ = true;
+  }
+  bool built() const { return built_; }
+
+ private:
+  double skin_;
+  bool built_ = false;
+  std::uint64_t rebuilds_ = 0;
+  std::vector<Vec3> x_ref_;     ///< positions at the last build
+  std::vector<Vec3> body_ref_;  ///< body offsets at the last build
+  // Reused buffers.
+  std::vector<std::uint32_t> cell_of_, cell_start_, order_;
+};
+
+}  // namespace demix

@@ -1,0 +1,29 @@
+// Running a scenario end to end: set up, settle the bed (if asked), run the
+// production phase, sample, write every output. The CLI's `demix run` is a
+// thin call of run_scenario().
+//
+// Outputs in the run folder (documented in README.md):
+//   summary.json, timeseries.csv, particles_initial.csv, particles_final.csv,
+//   particles_t<time>.csv (snapshots).
+#pragma once
+
+#include <string>
+
+#include "demix/io/json.hpp"
+#include "demix/scenario/scenario.hpp"
+
+namespace demix {
+
+struct RunOptions {
+  std::string out_dir;     ///< empty: the scenario's output.dir
+  int threads = 0;         ///< OpenMP threads; 0 = the default
+  bool quiet = false;      ///< no progress display
+  bool overwrite = false;  ///< replace the outputs of an earlier run
+};
+
+/// Runs the scenario and returns the summary that was written. Throws
+/// InputError (bad scenario or particle file) or RunError (the run failed:
+/// output not writable, blow-up with exit code kExitBlowUp).
+Json run_scenario(const Scenario& sc, const RunOptions& opt);
+
+}  // namespace demix

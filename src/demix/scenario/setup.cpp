@@ -1,0 +1,309 @@
+#include "demix/scenario/setup.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <unordered_map>
+
+#include "demix/contact/paper_calibration.hpp"
+#include "demix/core/error.hpp"
+#include "demix/core/rng.hpp"
+#include "demix/io/particle_csv.hpp"
+
+namespace demix {
+
+std::vector<Plane> box_planes(const Scenario& sc) {
+  const Vec3 L = sc.domain.size;
+  const Plane faces[6] = {
+      {{0, 0, 0}, {1, 0, 0}},    {{L.x, 0, 0}, {-1, 0, 0}}, {{0, 0, 0}, {0, 1, 0}},
+      {{0, L.y, 0}, {0, -1, 0}}, {{0, 0, 0}, {0, 0, 1}},    {{0, 0, L.z}, {0, 0, -1}},
+  };
+  std::vector<Plane> planes;
+  for (int f = 0; f < 6; ++f)
+    if (sc.domain.walls[f]) planes.push_back(faces[f]);
+  return planes;
+}
+
+WallSet make_walls(const Scenario& sc) {
+  return WallSet(box_planes(sc), sc.bodies);
+}
+
+namespace {
+
+/// Axis-aligned box, m.
+struct Aabb {
+  Vec3 lo, hi;
+  bool overlaps_sphere(const Vec3& c, double r) const {
+    double d2 = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      const double v = std::clamp(c[k], lo[k], hi[k]) - c[k];
+      d2 += v * v;
+    }
+    return d2 < r * r;
+  }
+};
+
+Aabb body_box(const Body& b) {
+  Aabb box{b.rectangles[0].origin, b.rectangles[0].origin};
+  for (const Rectangle& r : b.rectangles)
+    for (const Vec3& c : {r.origin, r.origin + r.u, r.origin + r.v, r.origin + r.u + r.v})
+      for (int k = 0; k < 3; ++k)
+        box.lo[k] = std::min(box.lo[k], c[k]), box.hi[k] = std::max(box.hi[k], c[k]);
+  return box;
+}
+
+/// Random sequential placement without overlap, with a hash grid of cells.
+Particles place_random(const Scenario& sc) {
+  const auto& ps = sc.particles;
+  const Vec3 L = sc.domain.size;
+  const std::size_t n = std::size_t(ps.count);
+  Rng radius_rng(sc.simulation.seed), position_rng(sc.simulation.seed ^ 0x5bd1e9955bd1e995ULL);
+
+  std::vector<double> radii(n);
+  for (double& r : radii)
+    r = ps.radius_min == ps.radius_max ? ps.radius_min
+                                       : radius_rng.uniform(ps.radius_min, ps.radius_max);
+  if (2.0 * ps.radius_max > std::min(L.x, L.z))
+    throw InputError(
+        fmt::format("{}: particles.radius: the largest sphere ({} m) does not fit in the box",
+                    sc.file, ps.radius_max));
+
+  // Height to place in: enough for a loose random packing (solid fraction
+  // 0.25, well below random sequential addition's limit), at least the box.
+  double solid = 0.0;
+  for (double r : radii)
+    solid += 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  double top = std::max(L.y, solid / (0.25 * L.x * L.z) + 2.0 * ps.radius_max);
+  const bool closed_top = sc.domain.walls[3];
+  if (closed_top) top = L.y;
+
+  std::vector<Aabb> bodies;
+  for (const Body& b : sc.bodies)
+    bodies.push_back(body_box(b));
+
+  const double cell = 2.0 * ps.radius_max;
+  auto key = [&](int cx, int cy, int cz) {
+    return (std::int64_t(cx) * 1000003 + cy) * 1000003 + cz;
+  };
+  std::unordered_map<std::int64_t, std::vector<std::uint32_t>> grid;
+  std::vector<Vec3> pos;
+  pos.reserve(n);
+
+  auto fits = [&](const Vec3& c, double r) {
+    for (const Aabb& b : bodies)
+      if (b.overlaps_sphere(c, r)) return false;
+    const int cx = int(std::floor(c.x / cell)), cy = int(std::floor(c.y / cell)),
+              cz = int(std::floor(c.z / cell));
+    for (int a = cx - 1; a <= cx + 1; ++a)
+      for (int b = cy - 1; b <= cy + 1; ++b)
+        for (int d = cz - 1; d <= cz + 1; ++d) {
+          auto it = grid.find(key(a, b, d));
+          if (it == grid.end()) continue;
+          for (std::uint32_t j : it->second) {
+            const double rs = r + radii[j];
+            if (norm2(c - pos[j]) < rs * rs) return false;
+          }
+        }
+    return true;
+  };
+
+  for (std::size_t i = 0; i < n; ++i) {
+    const double r = radii[i];
+    int attempts = 0;
+    for (;;) {
+      const Vec3 c{position_rng.uniform(r, L.x - r), position_rng.uniform(r, top - r),
+                   position_rng.uniform(r, L.z - r)};
+      if (fits(c, r)) {
+        pos.push_back(c);
+        grid[key(int(std::floor(c.x / cell)), int(std::floor(c.y / cell)),
+                 int(std::floor(c.z / cell)))]
+            .push_back(std::uint32_t(i));
+        break;
+      }
+      if (++attempts == 2000) {
+        if (closed_top)
+          throw InputError(fmt::format(
+              "{}: particles.count: cannot place {} particles in the closed box (placed {}); "
+              "open the top (remove \"y+\" from domain.walls) or enlarge domain.size",
+              sc.file, n, i));
+        top *= 1.1;  // the loose particles need more room: grow the column
+        attempts = 0;
+      }
+    }
+  }
+  Particles p;
+  for (std::size_t i = 0; i < n; ++i)
+    p.add(std::int64_t(i + 1), radii[i], sc.material.density, pos[i]);
+  return p;
+}
+
+/// Checks particles read from a file against the walls and each other.
+void check_particles(const Scenario& sc, const Particles& p) {
+  const std::string& file = sc.particles.file;
+  const Vec3 L = sc.domain.size;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double r = p.radius[i];
+    for (int axis = 0; axis < 3; ++axis) {
+      const double c = p.x[i][axis];
+      const char name = "xyz"[axis];
+      const double gaps[2] = {c, L[axis] - c};
+      for (int side = 0; side < 2; ++side) {
+        if (!sc.domain.walls[2 * axis + side]) continue;
+        if (gaps[side] < 0.0)
+          throw InputError(
+              fmt::format("{}: particle {} is outside the box ({} = {} m, box [0, {}] m)", file,
+                          p.id[i], name, c, L[axis]));
+        if (r - gaps[side] > 0.05 * r)
+          throw InputError(
+              fmt::format("{}: particle {} overlaps the {}{} wall by {:.3g} % of its radius "
+                          "(limit 5 %)",
+                          file, p.id[i], name, side ? '+' : '-', 100.0 * (r - gaps[side]) / r));
+      }
+    }
+  }
+  // Pair overlaps with a neighbour search on a copy (no skin).
+  Particles copy = p;
+  NeighborSearch nb(0.0);
+  nb.rebuild(copy, WallSet{});
+  for (std::uint32_t i = 0; i < copy.size(); ++i)
+    for (std::uint32_t e = nb.pairs.row_start[i]; e < nb.pairs.row_start[i + 1]; ++e) {
+      const std::uint32_t j = nb.pairs.partner[e];
+      const double h = copy.radius[i] + copy.radius[j] - norm(copy.x[i] - copy.x[j]);
+      const double rmin = std::min(copy.radius[i], copy.radius[j]);
+      if (h > 0.05 * rmin)
+        throw InputError(
+            fmt::format("{}: particles {} and {} overlap by {:.3g} % of the smaller radius "
+                        "(limit 5 %)",
+                        file, std::min(copy.id[i], copy.id[j]), std::max(copy.id[i], copy.id[j]),
+                        100.0 * h / rmin));
+    }
+}
+
+double sphere_mass(double r, double density) {
+  return 4.0 / 3.0 * std::numbers::pi * r * r * r * density;
+}
+
+}  // namespace
+
+Particles make_particles(const Scenario& sc) {
+  if (sc.particles.file.empty()) return place_random(sc);
+  Particles p = read_particle_csv(sc.particles.file, sc.material.density);
+  check_particles(sc, p);
+  return p;
+}
+
+Derived derive(const Scenario& sc, const Particles& p) {
+  Derived d;
+  d.particle_count = p.size();
+  d.radius_min = *std::min_element(p.radius.begin(), p.radius.end());
+  d.radius_max = *std::max_element(p.radius.begin(), p.radius.end());
+  // The reference (mean-sized) pair for the restitution: the middle of the
+  // size range of a distribution, or the mean radius of a given packing.
+  if (sc.particles.file.empty()) {
+    d.reference_radius = 0.5 * (sc.particles.radius_min + sc.particles.radius_max);
+  } else {
+    double sum = 0.0;
+    for (double r : p.radius)
+      sum += r;
+    d.reference_radius = sum / double(p.size());
+  }
+  const double rho = sc.material.density;
+  const auto& m = sc.material;
+
+  // The paper law (the only one so far).
+  const contact::PaperParams stiff = contact::paper_stiffness(m.youngs_modulus, m.poisson_ratio);
+  d.k_n = stiff.k_n;
+  d.k_t = stiff.k_t;
+  // Equal pair of radius r: r_eff = r/2, m_eff = m/2; the same frequency as
+  // one sphere on a wall (r_eff = r, m_eff = m).
+  const auto pair_frequency = [&](double r) {
+    return contact::paper_frequency(d.k_n, 0.5 * r, 0.5 * sphere_mass(r, rho));
+  };
+  const double w_ref = pair_frequency(d.reference_radius);
+  d.gamma_n = m.gamma_n ? *m.gamma_n : contact::paper_gamma_for_restitution(w_ref, *m.restitution);
+  // Tangential damping: by default 2/7 of the normal one, so that the slip of
+  // a contact is damped at the same rate as its overlap. The slip of a sphere
+  // accelerates 7/2 times more than its centre (1/m + r^2/I = 3.5/m), so
+  // gamma_t = gamma_n would damp the slip 3.5 times faster, and Gear-6 is
+  // unstable there at dt = t_c/20 (docs/contact-laws.md, "Damping and the
+  // time step").
+  d.gamma_t = m.gamma_t ? *m.gamma_t : 2.0 / 7.0 * d.gamma_n;
+  d.restitution = contact::paper_collision(w_ref, d.gamma_n).restitution;
+  const double w_small_pair = pair_frequency(d.radius_min);
+  const double w_small_wall =
+      contact::paper_frequency(d.k_n, d.radius_min, sphere_mass(d.radius_min, rho));
+  d.contact_time = std::min(contact::paper_collision(w_small_pair, d.gamma_n).contact_time,
+                            contact::paper_collision(w_small_wall, d.gamma_n).contact_time);
+
+  // Damping is a velocity-dependent force, integrated explicitly: the
+  // largest damping rate of a contact times dt must stay inside the
+  // integrator's stability region, with a margin for the several contacts of
+  // a particle in a packed bed (measured: a bed at rest jitters above it).
+  d.damping_rate = std::max(d.gamma_n, 3.5 * d.gamma_t);
+  const bool gear = sc.simulation.integrator == IntegratorKind::kGear6;
+  d.damping_limit = gear ? kGearDampingLimit : kVerletDampingLimit;
+  const double stable_dt = d.damping_rate > 0 ? d.damping_limit / d.damping_rate : INFINITY;
+
+  if (sc.simulation.dt) {
+    d.dt = *sc.simulation.dt;
+    if (d.dt > stable_dt && !sc.simulation.force_dt)
+      throw InputError(fmt::format(
+          "{}: simulation.dt: {:.4g} s is too large for the damping: the fastest damping rate of a "
+          "contact is "
+          "{:.4g} 1/s (max of gamma_n and 3.5 gamma_t), and {} is stable in a packed bed only for "
+          "rate x dt <= {:g}, i.e. dt <= {:.4g} s. Use dt = \"auto\", lower material.gamma_t, or "
+          "set "
+          "simulation.force_dt = true",
+          sc.file, d.dt, d.damping_rate, gear ? "gear6" : "verlet", d.damping_limit, stable_dt));
+    if (d.dt > d.contact_time / 10.0 && !sc.simulation.force_dt)
+      throw InputError(
+          fmt::format("{}: simulation.dt: {:.4g} s is above t_c/10 = {:.4g} s (t_c = {:.4g} s, the "
+                      "shortest contact, "
+                      "of two {:.4g} m spheres): a collision would take fewer than 10 steps and be "
+                      "resolved wrongly. "
+                      "Use dt = \"auto\" (t_c/20) or set simulation.force_dt = true",
+                      sc.file, d.dt, d.contact_time / 10.0, d.contact_time, d.radius_min));
+  } else {
+    // t_c / 20, rounded down so that the sample interval is a whole number of
+    // steps: samples then fall on multiples of the interval (the bar's period
+    // of 20 s is exactly 400 samples of 0.05 s).
+    // Smaller if the damping needs it.
+    const double interval = sc.output.sample_interval;
+    d.dt = interval / std::ceil(interval / std::min(d.contact_time / 20.0, stable_dt) - 1e-9);
+  }
+  d.sample_every =
+      std::max<std::uint64_t>(1, std::uint64_t(std::llround(sc.output.sample_interval / d.dt)));
+  d.steps = std::uint64_t(std::llround(sc.simulation.duration / d.dt));
+  if (std::abs(double(d.steps) * d.dt - sc.simulation.duration) > 1e-9 * sc.simulation.duration)
+    d.steps = std::uint64_t(std::ceil(sc.simulation.duration / d.dt));
+
+  // Memory: the particle fields, plus neighbour entries (about 8 per particle
+  // in a packed bed with the default skin, 84 bytes each) and wall entries.
+  const std::size_t per_particle = 8 + 4 * 8 + 5 * 24 + 8 * 24 + 24 + 12;
+  d.memory_bytes = p.size() * (per_particle + 8 * 84 + 2 * 28);
+  return d;
+}
+
+contact::ContactLaw make_law(const Scenario& sc, const Derived& d) {
+  contact::PaperLaw law;
+  law.params.k_n = d.k_n;
+  law.params.k_t = d.k_t;
+  law.params.gamma_n = d.gamma_n;
+  law.params.gamma_t = d.gamma_t;
+  law.params.mu = sc.material.friction;
+  return law;
+}
+
+SimulationConfig make_config(const Scenario& sc, const Derived& d) {
+  SimulationConfig c;
+  c.dt = d.dt;
+  c.gravity = sc.simulation.gravity;
+  c.integrator = sc.simulation.integrator;
+  c.skin = sc.neighbor.skin;
+  c.law = make_law(sc, d);
+  return c;
+}
+
+}  // namespace demix

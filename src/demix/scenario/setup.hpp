@@ -1,0 +1,32 @@
+// From a Scenario to the objects the engine runs: particles (random
+// placement or a file), walls, the contact law and the time step.
+#pragma once
+
+#include "demix/engine/simulation.hpp"
+#include "demix/scenario/scenario.hpp"
+
+namespace demix {
+
+/// The box's wall planes for the faces the scenario makes walls.
+std::vector<Plane> box_planes(const Scenario& sc);
+
+/// Creates the particles: from the file, or `count` radii drawn uniformly
+/// (seeded) and placed at random without overlap inside the box's x-z
+/// extent, never inside a body (the bounding box of its rectangles), above
+/// the box if it cannot hold the loose particles. Particles from a file are
+/// checked: centres inside the walled faces, no overlap with a wall or another
+/// particle above 5 % of the (smaller) radius. Throws InputError.
+Particles make_particles(const Scenario& sc);
+
+/// Contact law, damping, contact time and time step for these particles.
+/// Throws InputError for a time step above t_c / 10 unless forced.
+Derived derive(const Scenario& sc, const Particles& p);
+
+/// The contact law the scenario names, with its derived parameters.
+contact::ContactLaw make_law(const Scenario& sc, const Derived& d);
+
+SimulationConfig make_config(const Scenario& sc, const Derived& d);
+
+WallSet make_walls(const Scenario& sc);
+
+}  // namespace demix
