@@ -1,0 +1,69 @@
+// Time-averaged velocity fields in the x-y, x-z and y-z planes (Džiugys et al.
+// 2005, Fig. 4): per plane cell, the mean of the in-plane velocity components
+// of every particle whose centre falls in the cell, over the transverse
+// direction and over all samples. See docs/analysis.md.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "demix/core/vec3.hpp"
+
+namespace demix {
+
+enum class Plane { kXY = 0, kXZ = 1, kYZ = 2 };
+
+/// The two axes (0 = x, 1 = y, 2 = z) spanning a plane, in order.
+constexpr std::array<int, 2> plane_axes(Plane p) {
+  switch (p) {
+    case Plane::kXY:
+      return {0, 1};
+    case Plane::kXZ:
+      return {0, 2};
+    default:
+      return {1, 2};
+  }
+}
+
+/// Sums of one plane. Cell (a, b) is element a + n_a * b, a along the plane's
+/// first axis, b along its second. Plain data, for checkpoints.
+struct PlaneField {
+  std::size_t n_a = 0, n_b = 0;
+  std::vector<double> sum_a, sum_b;  ///< Σ of the in-plane velocity components, m/s
+  std::vector<std::uint64_t> count;  ///< particle-samples in the cell
+
+  std::size_t index(std::size_t a, std::size_t b) const { return a + n_a * b; }
+  /// Mean in-plane velocity of a cell, m/s; {0, 0} for an empty cell.
+  std::array<double, 2> mean(std::size_t a, std::size_t b) const;
+};
+
+/// Accumulates the three plane fields over samples. The box is
+/// [0, box.x] x [0, box.y] x [0, box.z]; cells are cubes of edge `cell` from the
+/// origin, n = ceil(L / cell) along each axis (the last one cut by the wall if L
+/// is not a multiple). A particle whose centre is outside the box is ignored in
+/// all three planes. Serial and in input order: deterministic.
+///
+/// Plain data: a checkpoint saves and restores the members as they are.
+struct VelocityFieldAccumulator {
+  Vec3 box{};
+  double cell = 0.01;               ///< m
+  std::array<std::size_t, 3> n{};   ///< cells along x, y, z
+  std::array<PlaneField, 3> plane;  ///< indexed by Plane
+  std::uint64_t samples = 0;
+
+  VelocityFieldAccumulator() = default;
+  /// Throws std::invalid_argument for a non-positive box or cell.
+  explicit VelocityFieldAccumulator(const Vec3& box_size, double cell_size = 0.01);
+
+  /// Adds one sample (positions in m, velocities in m/s, same length).
+  void add(std::span<const Vec3> x, std::span<const Vec3> v);
+
+  const PlaneField& field(Plane p) const { return plane[static_cast<int>(p)]; }
+  /// Centre of cell k along any axis, m (cells start at the origin).
+  double cell_centre(std::size_t k) const { return (static_cast<double>(k) + 0.5) * cell; }
+};
+
+}  // namespace demix

@@ -1,0 +1,116 @@
+// Tests of the time-averaged velocity fields (Fig. 4).
+#include "demix/analysis/velocity_field.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "demix/core/rng.hpp"
+
+namespace demix {
+namespace {
+
+const Vec3 kBox{0.2, 0.4, 0.2};
+
+TEST(VelocityField, GridOfTheBox) {
+  const VelocityFieldAccumulator acc(kBox, 0.01);
+  EXPECT_EQ(acc.n[0], 20u);  // 0.2 / 0.01 = 20.000000000000004 is still 20 cells
+  EXPECT_EQ(acc.n[1], 40u);
+  EXPECT_EQ(acc.n[2], 20u);
+  EXPECT_EQ(acc.field(Plane::kXY).n_a, 20u);
+  EXPECT_EQ(acc.field(Plane::kXY).n_b, 40u);
+  EXPECT_EQ(acc.field(Plane::kXZ).n_b, 20u);
+  EXPECT_EQ(acc.field(Plane::kYZ).n_a, 40u);
+  EXPECT_EQ(VelocityFieldAccumulator({0.205, 0.4, 0.2}, 0.01).n[0], 21u);  // last cell cut
+  EXPECT_DOUBLE_EQ(acc.cell_centre(3), 0.035);
+  EXPECT_THROW(VelocityFieldAccumulator({0.2, 0, 0.2}, 0.01), std::invalid_argument);
+  EXPECT_THROW(VelocityFieldAccumulator(kBox, 0.0), std::invalid_argument);
+}
+
+TEST(VelocityField, LinearFlowAveragesToItsValueAtTheCellCentre) {
+  // A linear flow v = s A (x - c), c the box centre: a solid-body rotation about
+  // z plus a shear v_z ~ x and a shear v_x ~ z (so each plane sees two nonzero
+  // components). Every cell (i, j, k) of the 20 x 40 x 20 grid holds two
+  // particles at its centre +- d (|d_k| <= 0.004 m < half a cell), in each of
+  // two samples with s = 1 and s = 3. So in a plane cell the particles' mean
+  // position is the cell centre in the plane and c in the transverse direction
+  // (the 20 or 40 transverse cell centres are symmetric about c), and the mean
+  // velocity is 2 A (centre - c), the transverse term dropping out.
+  // Round-off: sums of at most 160 terms: ~1e-13 of the largest speed; a wrong
+  // cell changes a mean by ~0.01 |A| ~ 1e-3 of it.
+  const double w = 0.5, g = 0.3, e = -0.2;  // 1/s
+  auto flow = [&](const Vec3& p, double s) {
+    const Vec3 d = p - kBox * 0.5;
+    return Vec3{-w * d.y + e * d.z, w * d.x, g * d.x} * s;
+  };
+  VelocityFieldAccumulator acc(kBox, 0.01);
+  Rng rng(5);
+  for (const double s : {1.0, 3.0}) {
+    std::vector<Vec3> x, v;
+    for (std::size_t i = 0; i < 20; ++i)
+      for (std::size_t j = 0; j < 40; ++j)
+        for (std::size_t k = 0; k < 20; ++k) {
+          const Vec3 centre{acc.cell_centre(i), acc.cell_centre(j), acc.cell_centre(k)};
+          const Vec3 d{rng.uniform(-0.004, 0.004), rng.uniform(-0.004, 0.004),
+                       rng.uniform(-0.004, 0.004)};
+          for (const Vec3& p : {centre + d, centre - d}) {
+            x.push_back(p);
+            v.push_back(flow(p, s));
+          }
+        }
+    acc.add(x, v);
+  }
+  EXPECT_EQ(acc.samples, 2u);
+  const double vmax = 2 * (w * 0.2 + std::abs(e) * 0.1);
+  const double tol = 1e-12 * vmax;
+  for (std::size_t i = 0; i < 20; ++i)
+    for (std::size_t j = 0; j < 40; ++j) {
+      const Vec3 at{acc.cell_centre(i), acc.cell_centre(j), kBox.z / 2};
+      const auto m = acc.field(Plane::kXY).mean(i, j);
+      EXPECT_NEAR(m[0], flow(at, 2).x, tol);
+      EXPECT_NEAR(m[1], flow(at, 2).y, tol);
+      EXPECT_EQ(acc.field(Plane::kXY).count[acc.field(Plane::kXY).index(i, j)], 80u);
+    }
+  for (std::size_t i = 0; i < 20; ++i)
+    for (std::size_t k = 0; k < 20; ++k) {
+      const Vec3 at{acc.cell_centre(i), kBox.y / 2, acc.cell_centre(k)};
+      const auto m = acc.field(Plane::kXZ).mean(i, k);
+      EXPECT_NEAR(m[0], flow(at, 2).x, tol);
+      EXPECT_NEAR(m[1], flow(at, 2).z, tol);
+      EXPECT_EQ(acc.field(Plane::kXZ).count[acc.field(Plane::kXZ).index(i, k)], 160u);
+    }
+  for (std::size_t j = 0; j < 40; ++j)
+    for (std::size_t k = 0; k < 20; ++k) {
+      const Vec3 at{kBox.x / 2, acc.cell_centre(j), acc.cell_centre(k)};
+      const auto m = acc.field(Plane::kYZ).mean(j, k);
+      EXPECT_NEAR(m[0], flow(at, 2).y, tol);
+      EXPECT_NEAR(m[1], flow(at, 2).z, tol);
+    }
+}
+
+TEST(VelocityField, OutsideParticlesAreIgnoredAndEmptyCellsAreZero) {
+  VelocityFieldAccumulator acc(kBox, 0.01);
+  const std::vector<Vec3> x = {{0.05, 0.45, 0.05},   // above the box
+                               {-1e-9, 0.05, 0.05},  // just left of it
+                               {0.2, 0.4, 0.2},      // on the far corner: last cell
+                               {0.015, 0.025, 0.035}};
+  const std::vector<Vec3> v = {{9, 9, 9}, {9, 9, 9}, {1, 2, 3}, {4, 5, 6}};
+  acc.add(x, v);
+  const PlaneField& xy = acc.field(Plane::kXY);
+  std::uint64_t total = 0;
+  for (const auto c : xy.count)
+    total += c;
+  EXPECT_EQ(total, 2u);
+  EXPECT_EQ(xy.count[xy.index(19, 39)], 1u);
+  EXPECT_EQ(xy.mean(19, 39)[1], 2.0);
+  EXPECT_EQ(xy.mean(1, 2)[0], 4.0);
+  EXPECT_EQ(acc.field(Plane::kYZ).mean(2, 3)[1], 6.0);
+  EXPECT_EQ(xy.mean(5, 5)[0], 0.0);  // empty
+  EXPECT_EQ(xy.mean(5, 5)[1], 0.0);
+  EXPECT_THROW(acc.add(x, std::span(v).first(2)), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace demix
