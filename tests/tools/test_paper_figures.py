@@ -1,0 +1,131 @@
+#!/usr/bin/python3
+"""Checks tools/paper_figures.py on fabricated run folders
+(tools/make_fake_paper_run.py): every figure, report.html and claims.json are
+written; the claims hold on data made to satisfy them, fail where the data are
+made to break them, and a quick run is flagged; a missing input is reported and
+gives exit status 1. Run by CTest; takes ~10 s."""
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+TOOLS = os.path.join(HERE, "..", "..", "tools")
+FIGURES = ["fig2a_initial.png", "fig2b_trajectories.png", "fig2c_t190.png", "fig2d_final.png",
+           "fig2_all_mu.png", "fig3_histogram.png", "fig4a_velocity_xy.png",
+           "fig4b_velocity_xz.png", "fig4c_velocity_yz.png", "fig5_mean_height.png",
+           "fig6_bed_height.png", "fig7_normalised_height.png", "fig8_mixing.png",
+           "fig9_PB_vs_mu.png"]
+CAPTION_STARTS = ["Fig. 2 Initial (a)", "Fig. 3 Histogram", "Fig. 4 Fields", "Fig. 5 Evolution",
+                  "Fig. 6 Evolution", "Fig. 7 Evolution", "Fig. 8 Evolution", "Fig. 9 Total"]
+
+failures = []
+
+
+def check(cond, what):
+    if not cond:
+        failures.append(what)
+        print("FAIL:", what)
+
+
+def run(*args):
+    p = subprocess.run([sys.executable, *args], capture_output=True, text=True)
+    return p.returncode, p.stdout + p.stderr
+
+
+def make(outdir, *flags):
+    rc, out = run(os.path.join(TOOLS, "make_fake_paper_run.py"), outdir, *flags)
+    if rc != 0:
+        print(out)
+        sys.exit(f"make_fake_paper_run.py failed ({rc})")
+
+
+def figures(outdir, *flags):
+    return run(os.path.join(TOOLS, "paper_figures.py"), outdir, *flags)
+
+
+def claims_of(outdir):
+    with open(os.path.join(outdir, "claims.json")) as f:
+        data = json.load(f)
+    return data, {c["id"]: c for c in data["claims"]}
+
+
+def check_outputs(outdir, label):
+    for name in FIGURES:
+        path = os.path.join(outdir, "figures", name)
+        ok = os.path.exists(path) and os.path.getsize(path) > 1000
+        if ok:
+            with open(path, "rb") as f:
+                ok = f.read(8) == b"\x89PNG\r\n\x1a\n"
+        check(ok, f"{label}: {name} is a PNG")
+    with open(os.path.join(outdir, "report.html"), encoding="utf-8") as f:
+        report = f.read()
+    for name in FIGURES:
+        check(f"src='figures/{name}'" in report, f"{label}: report shows {name}")
+    for cap in CAPTION_STARTS:
+        check(cap in report, f"{label}: report has the caption '{cap}...'")
+    for key in ("dt (s)", "contact time (s)", "wall time (s)", "max relative overlap"):
+        check(key in report, f"{label}: report lists '{key}'")
+    return report
+
+
+def main():
+    tmp = tempfile.mkdtemp(prefix="demix_paper_figures_")
+    try:
+        # 1. Data shaped to satisfy every claim, 200 s.
+        good = os.path.join(tmp, "good")
+        make(good)
+        rc, out = figures(good)
+        check(rc == 0, f"good: exit status 0 (got {rc}): {out}")
+        report = check_outputs(good, "good")
+        data, claims = claims_of(good)
+        check(len(claims) == 9, "good: nine claims")
+        for cid, c in claims.items():
+            check(c["holds"] is True, f"good: {cid} holds ({c['measured']})")
+        check(data["quick"] is False and "Shortened run" not in report, "good: not flagged quick")
+        check(abs(claims["C6"]["measured"]["mu=0.5"]["P_B"] - 6.5e-4) < 1e-4,
+              "good: P_B of mu = 0.5 read from summary.json")
+
+        # 2. Quick data with C1, C4, C6, C9 broken; too short for C3, C7.
+        bad = os.path.join(tmp, "bad")
+        make(bad, "--quick", "--break-claims")
+        rc, out = figures(bad)
+        check(rc == 0, f"bad: exit status 0 (got {rc}): {out}")
+        report = check_outputs(bad, "bad")
+        data, claims = claims_of(bad)
+        check(data["quick"] is True and "Shortened run" in report, "bad: flagged as quick")
+        for cid in ("C1", "C3", "C4", "C6", "C7", "C9"):
+            check(claims[cid]["holds"] is False, f"bad: {cid} fails")
+        for cid in ("C2", "C5", "C8"):
+            check(claims[cid]["holds"] is True, f"bad: {cid} still holds")
+        check("not testable" in claims["C3"]["note"], "bad: C3 says why it is not testable")
+
+        # 3. --quick on the command line flags a full run too.
+        rc, _ = figures(good, "--quick")
+        data, _ = claims_of(good)
+        check(rc == 0 and data["quick"] is True, "--quick flags the report")
+
+        # 4. A missing input: reported, the rest drawn, exit status 1.
+        os.remove(os.path.join(good, "mu0.5", "trajectories.csv"))
+        rc, out = figures(good)
+        check(rc == 1, f"missing input: exit status 1 (got {rc})")
+        check("trajectories.csv" in out, "missing input: named on stderr")
+        data, _ = claims_of(good)
+        check(data["missing_figures"] == ["fig2b_trajectories.png"],
+              f"missing input: only fig2b missing ({data['missing_figures']})")
+        with open(os.path.join(good, "report.html"), encoding="utf-8") as f:
+            check("Missing or unreadable inputs" in f.read(), "missing input: in the report")
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    if failures:
+        print(f"{len(failures)} check(s) failed")
+        return 1
+    print("paper_figures: all checks passed")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
