@@ -129,7 +129,8 @@ def make_run(folder, mu, quick, broken, seed):
         return -vort * dy / 0.05 + jet, vort * dx / 0.05, bed_count(y)
 
     def xz(x, z):
-        mag = (6e-3 if broken else 2.5e-4) * np.sin(np.pi * x / BOX[0]) * np.sin(2 * np.pi * z / BOX[2])
+        mag = (6e-3 if broken else 2.5e-4) * np.sin(np.pi * x / BOX[0]) \
+            * np.sin(2 * np.pi * z / BOX[2])
         return mag, 0.3 * mag, int(samples * 20)
 
     def yz(y, z):

@@ -596,8 +596,9 @@ def evaluate_claims(runs):
                            holds=bool(holds), note=note))
 
     key = {r: f"mu={r.mu:g}" for r in runs}
-    with_ts = [r for r in runs if r.ts is not None and all(
-        c in r.ts for c in ("y_small", "y_large", "Y_small", "Y_large", "Pi")) and len(r.ts["t"]) > 1]
+    needed = ("y_small", "y_large", "Y_small", "Y_large", "Pi")
+    with_ts = [r for r in runs if r.ts is not None and all(c in r.ts for c in needed)
+               and len(r.ts["t"]) > 1]
     missing_note = "" if len(with_ts) == len(runs) else "some runs lack timeseries.csv columns"
     delta = {}
     for r in with_ts:
@@ -639,8 +640,8 @@ def evaluate_claims(runs):
                 jag_ok = False
         jag[key[r]] = entry
     claim("C3", "The ⟨y⟩ curves are jagged with the bar's period",
-          f"for every μ, ⟨y_small⟩ and ⟨y_large⟩ (linearly detrended) have a spectral peak at "
-          f"the bar frequency f_b or 2 f_b at least {PEAK_RATIO_MIN:g}× the median of the "
+          "for every μ, ⟨y_small⟩ and ⟨y_large⟩ (linearly detrended) have a spectral peak "
+          f"at the bar frequency f_b or 2 f_b at least {PEAK_RATIO_MIN:g}× the median of the "
           "neighbouring bins (pure noise exceeds this with probability ~0.1 %)",
           jag, jag_ok, jag_note)
 
@@ -658,7 +659,8 @@ def evaluate_claims(runs):
     else:
         spread_large = spread_small = float("nan")
     claim("C5", "The μ dependence of segregation is more pronounced for large particles",
-          "|Δ⟨y_large⟩(μ_max) − Δ⟨y_large⟩(μ_min)| > |Δ⟨y_small⟩(μ_max) − Δ⟨y_small⟩(μ_min)|",
+          "|Δ⟨y_large⟩(μ_max) − Δ⟨y_large⟩(μ_min)| > "
+          "|Δ⟨y_small⟩(μ_max) − Δ⟨y_small⟩(μ_min)|",
           {"spread_large_m": spread_large, "spread_small_m": spread_small},
           len(mus) >= 2 and spread_large > spread_small,
           "" if len(mus) >= 2 else "not testable: fewer than two runs")
@@ -883,7 +885,8 @@ def main(argv=None):
     time_series_figure(runs, outdir, drawn, "fig6_bed_height.png", ("H_PB",),
                        "bed height H_PB (m)")
     time_series_figure(runs, outdir, drawn, "fig7_normalised_height.png",
-                       ("Y_small", "Y_large", "Y_all"), "normalised height ⟨Y⟩ = ⟨y⟩ / H_PB")
+                       ("Y_small", "Y_large", "Y_all"),
+                       "normalised height ⟨Y⟩ = ⟨y⟩ / H_PB")
     fig8_mixing(runs, outdir, drawn)
     fig9_pb(runs, outdir, drawn)
 
