@@ -550,6 +550,18 @@ def peak_ratio(t, y, period):
     return (best, best_k) if best_k else (None, None)
 
 
+UNTESTABLE_SPECTRUM = (f"not testable: needs at least {MIN_PERIODS_FOR_SPECTRUM} bar periods "
+                       "of data (and a triangle bar motion)")
+
+
+def spectral_check(run, column):
+    """The spectral test of a timeseries column: ({peak_ratio, harmonic}, passes,
+    testable)."""
+    ratio, k = peak_ratio(run.ts["t"], run.ts[column], run.bar_period())
+    return ({"peak_ratio": ratio, "harmonic": k},
+            ratio is not None and ratio >= PEAK_RATIO_MIN, ratio is not None)
+
+
 def max_cell_speed(run, plane):
     """(max speed over reliable cells, a, b of that cell) or None."""
     data = plane_field(run, plane)
@@ -626,19 +638,15 @@ def evaluate_claims(runs):
                                                           for d in delta.values()),
           missing_note)
 
-    jag, jag_ok, jag_note = {}, bool(with_ts) and len(with_ts) == len(runs), missing_note
+    complete = bool(with_ts) and len(with_ts) == len(runs)
+    jag, jag_ok, jag_note = {}, complete, missing_note
     for r in with_ts:
-        entry = {}
+        jag[key[r]] = {}
         for col in ("y_small", "y_large"):
-            ratio, k = peak_ratio(r.ts["t"], r.ts[col], r.bar_period())
-            entry[col] = {"peak_ratio": ratio, "harmonic": k}
-            if ratio is None:
-                jag_ok = False
-                jag_note = (f"not testable: needs at least {MIN_PERIODS_FOR_SPECTRUM} bar "
-                            "periods of data (and a triangle bar motion)")
-            elif ratio < PEAK_RATIO_MIN:
-                jag_ok = False
-        jag[key[r]] = entry
+            entry, passes, testable = spectral_check(r, col)
+            jag[key[r]][col] = entry
+            jag_ok = jag_ok and passes
+            jag_note = jag_note if testable else UNTESTABLE_SPECTRUM
     claim("C3", "The ⟨y⟩ curves are jagged with the bar's period",
           "for every μ, ⟨y_small⟩ and ⟨y_large⟩ (linearly detrended) have a spectral peak "
           f"at the bar frequency f_b or 2 f_b at least {PEAK_RATIO_MIN:g}× the median of the "
@@ -673,11 +681,12 @@ def evaluate_claims(runs):
           increasing([v[0] for v in pb]),
           "" if len(runs) >= 2 else "not testable: fewer than two runs")
 
-    follow, follow_ok, follow_note = {}, bool(with_ts) and len(with_ts) == len(runs), missing_note
+    follow, follow_ok, follow_note = {}, complete, missing_note
     for r in with_ts:
         ts = r.ts
-        ratio, k = peak_ratio(ts["t"], ts["Pi"], r.bar_period())
-        entry = {"peak_ratio": ratio, "harmonic": k}
+        entry, passes, testable = spectral_check(r, "Pi")
+        follow_ok = follow_ok and passes
+        follow_note = follow_note if testable else UNTESTABLE_SPECTRUM
         if "bar_displacement" in ts and len(ts["t"]) > 2:
             speed = np.abs(np.gradient(ts["bar_displacement"], ts["t"]))
             for name, other in (("corr_with_bar_displacement", ts["bar_displacement"]),
@@ -686,12 +695,6 @@ def evaluate_claims(runs):
                 entry[name] = (float(np.corrcoef(ts["Pi"][ok], other[ok])[0, 1])
                                if ok.sum() > 2 and np.std(other[ok]) > 0
                                and np.std(ts["Pi"][ok]) > 0 else None)
-        if ratio is None:
-            follow_ok = False
-            follow_note = (f"not testable: needs at least {MIN_PERIODS_FOR_SPECTRUM} bar periods "
-                           "of data (and a triangle bar motion)")
-        elif ratio < PEAK_RATIO_MIN:
-            follow_ok = False
         follow[key[r]] = entry
     claim("C7", "Π(t) follows the motion of the bar",
           f"for every μ, Π(t) (linearly detrended) has a spectral peak at f_b or 2 f_b at least "

@@ -65,29 +65,23 @@ TEST(VelocityField, LinearFlowAveragesToItsValueAtTheCellCentre) {
   EXPECT_EQ(acc.samples, 2u);
   const double vmax = 2 * (w * 0.2 + std::abs(e) * 0.1);
   const double tol = 1e-12 * vmax;
-  for (std::size_t i = 0; i < 20; ++i)
-    for (std::size_t j = 0; j < 40; ++j) {
-      const Vec3 at{acc.cell_centre(i), acc.cell_centre(j), kBox.z / 2};
-      const auto m = acc.field(Plane::kXY).mean(i, j);
-      EXPECT_NEAR(m[0], flow(at, 2).x, tol);
-      EXPECT_NEAR(m[1], flow(at, 2).y, tol);
-      EXPECT_EQ(acc.field(Plane::kXY).count[acc.field(Plane::kXY).index(i, j)], 80u);
-    }
-  for (std::size_t i = 0; i < 20; ++i)
-    for (std::size_t k = 0; k < 20; ++k) {
-      const Vec3 at{acc.cell_centre(i), kBox.y / 2, acc.cell_centre(k)};
-      const auto m = acc.field(Plane::kXZ).mean(i, k);
-      EXPECT_NEAR(m[0], flow(at, 2).x, tol);
-      EXPECT_NEAR(m[1], flow(at, 2).z, tol);
-      EXPECT_EQ(acc.field(Plane::kXZ).count[acc.field(Plane::kXZ).index(i, k)], 160u);
-    }
-  for (std::size_t j = 0; j < 40; ++j)
-    for (std::size_t k = 0; k < 20; ++k) {
-      const Vec3 at{kBox.x / 2, acc.cell_centre(j), acc.cell_centre(k)};
-      const auto m = acc.field(Plane::kYZ).mean(j, k);
-      EXPECT_NEAR(m[0], flow(at, 2).y, tol);
-      EXPECT_NEAR(m[1], flow(at, 2).z, tol);
-    }
+  for (const Plane plane : {Plane::kXY, Plane::kXZ, Plane::kYZ}) {
+    const auto ax = plane_axes(plane);
+    const int transverse = 3 - ax[0] - ax[1];
+    const PlaneField& f = acc.field(plane);
+    for (std::size_t a = 0; a < f.n_a; ++a)
+      for (std::size_t b = 0; b < f.n_b; ++b) {
+        Vec3 at = kBox * 0.5;  // transverse coordinate: the box centre
+        at[ax[0]] = acc.cell_centre(a);
+        at[ax[1]] = acc.cell_centre(b);
+        const Vec3 expected = flow(at, 2);
+        const auto m = f.mean(a, b);
+        EXPECT_NEAR(m[0], expected[ax[0]], tol);
+        EXPECT_NEAR(m[1], expected[ax[1]], tol);
+        // 2 samples x 2 particles x the transverse cells.
+        EXPECT_EQ(f.count[f.index(a, b)], 4 * acc.n[transverse]);
+      }
+  }
 }
 
 TEST(VelocityField, OutsideParticlesAreIgnoredAndEmptyCellsAreZero) {
