@@ -766,7 +766,12 @@ OUR_NOTES = {
             "and the transverse direction, coloured by speed; empty cells are not drawn.",
 }
 
-RUN_FIELDS = [("dt", "dt (s)"), ("contact_time", "contact time (s)"), ("steps", "steps"),
+# (key, label): a top-level key of summary.json, or "scenario:" and a dotted
+# key of the resolved scenario.
+RUN_FIELDS = [("scenario:material.friction", "μ (material.friction)"),
+              ("scenario:simulation.duration", "duration (s)"),
+              ("scenario:output.sample_interval", "sample interval (s)"),
+              ("scenario:domain.size", "box (m)"), ("dt", "dt (s)"), ("contact_time", "contact time (s)"), ("steps", "steps"),
               ("wall_seconds", "wall time (s)"),
               ("particle_steps_per_second", "particle-steps per second"),
               ("max_relative_overlap", "max relative overlap"),
@@ -778,13 +783,28 @@ RUN_FIELDS = [("dt", "dt (s)"), ("contact_time", "contact time (s)"), ("steps", 
 def fmt_value(v):
     if isinstance(v, bool) or v is None:
         return str(v)
-    if isinstance(v, (int, float)):
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, float):
         return f"{v:.4g}"
     if isinstance(v, dict):
         return "; ".join(f"{k}: {fmt_value(x)}" for k, x in v.items())
     if isinstance(v, list):
         return "[" + ", ".join(fmt_value(x) for x in v) + "]"
     return str(v)
+
+
+def measured_cell(measured):
+    """Measured values for the claims table, one top-level entry per line."""
+    if isinstance(measured, dict):
+        return "<br>".join(html.escape(f"{k}: {fmt_value(v)}") for k, v in measured.items())
+    return html.escape(fmt_value(measured))
+
+
+def run_field(run, key):
+    if key.startswith("scenario:"):
+        return get(run.scenario, key[len("scenario:"):])
+    return run.summary.get(key)
 
 
 def write_report(outdir, runs, claims, drawn, problems, quick):
@@ -817,7 +837,7 @@ def write_report(outdir, runs, claims, drawn, problems, quick):
         cls = "yes" if c["holds"] else "no"
         note = f"<br><i>{e(c['note'])}</i>" if c["note"] else ""
         out.append(f"<tr><td>{c['id']}</td><td>{e(c['claim'])}</td><td>{e(c['criterion'])}</td>"
-                   f"<td>{e(fmt_value(c['measured']))}</td><td class='{cls}'>"
+                   f"<td>{measured_cell(c['measured'])}</td><td class='{cls}'>"
                    f"{'yes' if c['holds'] else 'no'}{note}</td></tr>")
     out.append("</table>")
 
@@ -836,7 +856,7 @@ def write_report(outdir, runs, claims, drawn, problems, quick):
     out.append("</tr>")
     for k, label in RUN_FIELDS:
         out.append(f"<tr><td>{e(label)}</td>")
-        out += [f"<td>{e(fmt_value(r.summary.get(k)))}</td>" for r in runs]
+        out += [f"<td>{e(fmt_value(run_field(r, k)))}</td>" for r in runs]
         out.append("</tr>")
     out.append("</table>")
     for r in runs:
