@@ -49,6 +49,8 @@ void MixingMeter::build_cells(std::span<const Vec3> x, std::span<const Vec3> v) 
   // about 4N cells (a sparse bounding box must not cost memory beyond O(N)).
   const double max_cells = 4.0 * static_cast<double>(n) + 64.0;
   const Vec3 ext = hi - lo;
+  if (!is_finite(ext))
+    throw std::invalid_argument("MixingMeter: the particles span more than the largest double");
   double h = r_v_ * (1.0 + kCellMargin);
   double cells[3];
   for (;;) {
@@ -63,8 +65,9 @@ void MixingMeter::build_cells(std::span<const Vec3> x, std::span<const Vec3> v) 
   std::size_t total = 1;
   for (int k = 0; k < 3; ++k) {
     n_[k] = static_cast<std::size_t>(cells[k]);
-    // Cell edge ext / n >= h: floor(ext / h) <= ext / h.
-    inv_h_[k] = ext[k] > 0.0 ? cells[k] / ext[k] : 0.0;
+    // Cell edge ext / n >= h: floor(ext / h) <= ext / h. A single cell takes
+    // every particle (also for an extent so small that n / ext would overflow).
+    inv_h_[k] = cells[k] > 1.0 ? cells[k] / ext[k] : 0.0;
     total *= n_[k];
   }
 

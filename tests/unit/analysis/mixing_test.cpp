@@ -277,6 +277,13 @@ TEST(Mixing, EmptyAndBadInput) {
   const std::vector<Vec3> x = {{0, 0, 0}, {NAN, 0, 0}}, v = {{0, 0, 0}, {0, 0, 0}};
   EXPECT_THROW(m.measure(x, v), std::invalid_argument);
   EXPECT_THROW(m.measure(std::span(x).first(1), v), std::invalid_argument);
+  // A span wider than the largest double cannot be gridded.
+  const std::vector<Vec3> wide = {{-1e308, 0, 0}, {1e308, 0, 0}};
+  EXPECT_THROW(m.measure(wide, v), std::invalid_argument);
+  // A denormal extent: one cell, both particles neighbours.
+  const std::vector<Vec3> tiny = {{0, 0, 0}, {1e-310, 0, 0}};
+  m.measure(tiny, v);
+  EXPECT_EQ(m.neighbour_count()[0], 2u);
   EXPECT_THROW(MixingMeter(0.0), std::invalid_argument);
   EXPECT_THROW(MixingMeter{std::numeric_limits<double>::infinity()}, std::invalid_argument);
 }
