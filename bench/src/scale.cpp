@@ -1,0 +1,49 @@
+// demix_bench_scale: time per particle-step and peak memory of the engine on
+// the settled bed of the peers' scenario, tiled to a larger floor.
+//
+//   demix_bench_scale TILES_X TILES_Z STEPS [THREADS] [WARMUP]
+//
+// Prints one JSON object: particles, steps, seconds, ns per particle-step,
+// particle-steps/s, peak resident memory (getrusage) and that per particle.
+// The state is built directly (no CSV output, no analysis): it measures the
+// engine. TILES 1 1 is the paper's 1600 spheres; 5 2 gives 16 000, 10 10
+// gives 160 000.
+#include <fmt/format.h>
+#include <omp.h>
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cstdlib>
+
+#include "bed.hpp"
+
+int main(int argc, char** argv) {
+  if (argc < 4) {
+    fmt::print(stderr, "usage: {} TILES_X TILES_Z STEPS [THREADS] [WARMUP]\n", argv[0]);
+    return 2;
+  }
+  const int tx = std::atoi(argv[1]), tz = std::atoi(argv[2]);
+  const long steps = std::atol(argv[3]);
+  if (argc > 4) omp_set_num_threads(std::atoi(argv[4]));
+  const long warmup = argc > 5 ? std::atol(argv[5]) : 100;
+  demix::Simulation sim = demix::bench::settled_simulation(tx, tz);
+  for (long k = 0; k < warmup; ++k)
+    sim.step();
+  const std::uint64_t rebuilds0 = sim.neighbors().rebuilds();
+  const auto t0 = std::chrono::steady_clock::now();
+  for (long k = 0; k < steps; ++k)
+    sim.step();
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  const double n = double(sim.particles().size());
+  const double rss = double(ru.ru_maxrss) * 1024.0;
+  fmt::print(
+      "{{\"particles\": {}, \"threads\": {}, \"steps\": {}, \"seconds\": {:.4f}, "
+      "\"ns_per_particle_step\": {:.2f}, \"particle_steps_per_second\": {:.4g}, "
+      "\"rebuilds\": {}, \"contacts\": {}, \"max_rss_bytes\": {:.0f}, \"bytes_per_particle\": "
+      "{:.1f}}}\n",
+      sim.particles().size(), omp_get_max_threads(), steps, s, 1e9 * s / (n * double(steps)),
+      n * double(steps) / s, sim.neighbors().rebuilds() - rebuilds0, sim.last_forces().contacts(),
+      rss, rss / n);
+}
