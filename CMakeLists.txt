@@ -20,9 +20,11 @@ find_package(CLI11 REQUIRED)
 
 # Warnings everywhere. -ffp-contract=off: no fused multiply-add contraction,
 # so results do not depend on the instruction set the compiler picks.
+# -fno-math-errno: sqrt need not set errno, so loops calling it vectorise
+# (the values are the same IEEE square roots).
 add_library(demix_warnings INTERFACE)
 target_compile_options(demix_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
-                                                -ffp-contract=off)
+                                                -ffp-contract=off -fno-math-errno)
 if(DEMIX_NATIVE)
   target_compile_options(demix_warnings INTERFACE -march=native)
 endif()
@@ -31,6 +33,11 @@ endif()
 # integrators, scenario setup, analysis and I/O. The CLI is a thin layer on top.
 file(GLOB_RECURSE DEMIX_LIB_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/demix/*.cpp)
 add_library(demix_lib STATIC ${DEMIX_LIB_SOURCES})
+if(DEMIX_NATIVE)
+  # The pair kernel: full-width vectors where the CPU has them (AVX-512).
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/src/demix/engine/forces.cpp
+                              PROPERTIES COMPILE_OPTIONS -mprefer-vector-width=512)
+endif()
 set_target_properties(demix_lib PROPERTIES OUTPUT_NAME demix)
 target_include_directories(demix_lib PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(demix_lib PUBLIC OpenMP::OpenMP_CXX fmt::fmt demix_warnings

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
 #include "demix/contact/laws.hpp"
 #include "demix/geometry/walls.hpp"
@@ -20,13 +21,6 @@ struct ForceStats {
   std::uint64_t contacts() const { return pair_contacts + wall_contacts; }
 };
 
-/// Computes p.force and p.torque from all contacts (neighbour lists must be
-/// valid) and gravity (m/s^2), updating every contact's tangential spring.
-///
-/// Deterministic whatever the thread count: each pair is evaluated once (half
-/// list) by the thread owning its first particle, which adds the force to its
-/// own particle and stores the reaction on the entry; a second pass gathers
-/// the reactions of each particle in the fixed order of the transposed list.
 /// Walks the wall-list entries of particle i and says which are contacts:
 /// visit(k, hit, overlap, accepted) for every entry k of the row.
 ///
@@ -39,39 +33,96 @@ template <class Visit>
 void for_each_wall_entry(const Particles& p, std::uint32_t i, const WallList& wl,
                          const WallSet& walls, Visit&& visit) {
   const double ri = p.radius[i];
+  const Vec3 xi = p.x[i];
   const std::uint32_t end = wl.row_start[i + 1];
+  // Each closest point is computed once; a group with more candidates than
+  // the buffer holds (a body of many rectangles) computes them twice.
+  constexpr std::uint32_t kBuffer = 8;
+  WallHit hits[kBuffer];
   for (std::uint32_t e = wl.row_start[i]; e < end;) {
     const int group = walls.element(wl.element[e]).group;
     std::uint32_t g_end = e + 1;
     while (g_end < end && walls.element(wl.element[g_end]).group == group)
       ++g_end;
-    const bool several = g_end - e > 1;
-
+    if (g_end - e == 1) {  // the usual case: one plane, or one rectangle of a body
+      const WallHit hit = walls.closest(wl.element[e], xi);
+      const double h = ri - hit.distance;
+      visit(e, hit, h, h > 0.0);
+      e = g_end;
+      continue;
+    }
+    const bool buffered = g_end - e <= kBuffer;
+    const auto hit_of = [&](std::uint32_t k) {
+      return buffered ? hits[k - e] : walls.closest(wl.element[k], xi);
+    };
     bool has_face = false;
     std::uint32_t deepest = end;
-    if (several) {
-      double deepest_h = 0.0;
-      for (std::uint32_t k = e; k < g_end; ++k) {
-        const WallHit hit = walls.closest(wl.element[k], p.x[i]);
-        const double h = ri - hit.distance;
-        if (h <= 0.0) continue;
-        if (hit.feature == Feature::kFace)
-          has_face = true;
-        else if (h > deepest_h)
-          deepest = k, deepest_h = h;
-      }
+    double deepest_h = 0.0;
+    for (std::uint32_t k = e; k < g_end; ++k) {
+      const WallHit hit = walls.closest(wl.element[k], xi);
+      if (buffered) hits[k - e] = hit;
+      const double h = ri - hit.distance;
+      if (h <= 0.0) continue;
+      if (hit.feature == Feature::kFace)
+        has_face = true;
+      else if (h > deepest_h)
+        deepest = k, deepest_h = h;
     }
     for (std::uint32_t k = e; k < g_end; ++k) {
-      const WallHit hit = walls.closest(wl.element[k], p.x[i]);
+      const WallHit hit = hit_of(k);
       const double h = ri - hit.distance;
       const bool face = hit.feature == Feature::kFace;
-      const bool accepted = h > 0.0 && (face || !several || (!has_face && k == deepest));
-      visit(k, hit, h, accepted);
+      visit(k, hit, h, h > 0.0 && (face || (!has_face && k == deepest)));
     }
     e = g_end;
   }
 }
 
+/// Scratch of the force pass, kept from step to step so that the step loop
+/// does not allocate once it has warmed up. It holds nothing a checkpoint
+/// needs: every pass overwrites what it reads.
+class ForceWorkspace {
+ public:
+  /// One thread's buffers for one block of rows: the block's touching pairs
+  /// (compacted) and what the contact law returned for each.
+  struct Block {
+    std::vector<std::uint32_t> i, j, entry;
+    /// Per touching pair, structure of arrays: force on i (3), arm_i n x F (3),
+    /// torque on j (3), updated spring (3), overlap / smaller radius (1).
+    std::vector<double> out;
+    std::size_t capacity = 0;
+    static constexpr std::size_t kOutputs = 13;
+    void reserve(std::size_t n);
+    double* column(std::size_t k) { return out.data() + k * capacity; }
+  };
+  /// Buffers of thread t (grown when more threads run).
+  Block& block(int t) { return blocks_[std::size_t(t)]; }
+  void ensure_threads(int n);
+
+ private:
+  std::vector<Block> blocks_;
+};
+
+/// Computes p.force and p.torque from all contacts (neighbour lists must be
+/// valid) and gravity (m/s^2), updating every contact's tangential spring.
+///
+/// Deterministic whatever the thread count: each pair is evaluated once (half
+/// list) by the thread owning its first particle, which adds the force to its
+/// own particle and stores the reaction on the entry; a second pass gathers
+/// the reactions of each particle in the fixed order of the transposed list.
+/// The force on i is summed in the same order for any number of threads: its
+/// own row (ascending j), its walls (ascending element), the reactions
+/// (ascending entry), gravity.
+///
+/// The pairs of a block of rows are evaluated in a loop the compiler
+/// vectorises (the contact law is inlined and its branches become selects):
+/// first the block's touching pairs are listed, then the law runs over them,
+/// then each row sums its own results in order.
+ForceStats compute_forces(const contact::ContactLaw& law, Particles& p, NeighborSearch& nb,
+                          const WallSet& walls, const Vec3& gravity, double dt,
+                          ForceWorkspace& workspace);
+
+/// The same with a temporary workspace (tests, tools).
 ForceStats compute_forces(const contact::ContactLaw& law, Particles& p, NeighborSearch& nb,
                           const WallSet& walls, const Vec3& gravity, double dt);
 

@@ -1,6 +1,7 @@
 #include "demix/engine/simulation.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace demix {
 
@@ -49,36 +50,49 @@ void Simulation::rebuild_if_needed() {
 }
 
 void Simulation::evaluate_forces() {
-  stats_ = compute_forces(config_.law, particles_, neighbors_, walls_, config_.gravity, config_.dt);
+  stats_ = compute_forces(config_.law, particles_, neighbors_, walls_, config_.gravity, config_.dt,
+                          workspace_);
 }
+
+namespace {
+/// Particles per chunk of the integrator loops.
+constexpr std::size_t kChunk = 256;
+}  // namespace
 
 void Simulation::step() {
   const std::size_t n = particles_.size();
+  const std::size_t chunks = (n + kChunk - 1) / kChunk;
   const double dt = config_.dt, inv_dt = 1.0 / dt;
   const bool gear = config_.integrator == IntegratorKind::kGear6;
 
-  if (gear) {
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i)
-      gear6::predict(particles_, i, dt, inv_dt);
-  } else {
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i)
-      verlet::first_half(particles_, i, dt);
+  // Predict, and measure how far the particles moved since the last list
+  // build in the same pass (while the positions are in cache).
+  double max_d2 = n ? 0.0 : INFINITY;
+#pragma omp parallel for schedule(static) reduction(max : max_d2)
+  for (std::size_t c = 0; c < chunks; ++c) {
+    const std::size_t b = c * kChunk, e = std::min(n, b + kChunk);
+    if (gear) {
+      gear6::predict_range(particles_, b, e, dt, inv_dt);
+    } else {
+      for (std::size_t i = b; i < e; ++i)
+        verlet::first_half(particles_, i, dt);
+    }
+    max_d2 = std::max(max_d2, neighbors_.max_displacement2(particles_, b, e));
   }
   ++steps_;
   ++steps_since_origin_;
   place_bodies();
-  rebuild_if_needed();
+  if (neighbors_.needs_rebuild(std::sqrt(max_d2), walls_)) neighbors_.rebuild(particles_, walls_);
   evaluate_forces();
-  if (gear) {
 #pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i)
-      gear6::correct(particles_, i, dt, inv_dt);
-  } else {
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i)
-      verlet::second_half(particles_, i, dt);
+  for (std::size_t c = 0; c < chunks; ++c) {
+    const std::size_t b = c * kChunk, e = std::min(n, b + kChunk);
+    if (gear) {
+      gear6::correct_range(particles_, b, e, dt, inv_dt);
+    } else {
+      for (std::size_t i = b; i < e; ++i)
+        verlet::second_half(particles_, i, dt);
+    }
   }
 }
 

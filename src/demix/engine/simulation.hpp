@@ -72,6 +72,7 @@ class Simulation {
   WallSet walls_;
   SimulationConfig config_;
   NeighborSearch neighbors_;
+  ForceWorkspace workspace_;
   ForceStats stats_;
   std::uint64_t steps_ = 0;
   double time_origin_ = 0.0;

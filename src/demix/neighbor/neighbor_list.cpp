@@ -63,17 +63,26 @@ Grid make_grid(const Particles& p, double cell_size) {
 
 }  // namespace
 
-double NeighborSearch::max_displacement(const Particles& p) const {
+double NeighborSearch::max_displacement2(const Particles& p, std::size_t begin,
+                                         std::size_t end) const {
   if (!built_ || x_ref_.size() != p.size()) return INFINITY;
   double m2 = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i)
+  for (std::size_t i = begin; i < end; ++i)
     m2 = std::max(m2, norm2(p.x[i] - x_ref_[i]));
-  return std::sqrt(m2);
+  return m2;
+}
+
+double NeighborSearch::max_displacement(const Particles& p) const {
+  return std::sqrt(max_displacement2(p, 0, p.size()));
 }
 
 bool NeighborSearch::needs_rebuild(const Particles& p, const WallSet& wall_set) const {
   if (!built_ || x_ref_.size() != p.size()) return true;
-  const double dp = max_displacement(p);
+  return needs_rebuild(max_displacement(p), wall_set);
+}
+
+bool NeighborSearch::needs_rebuild(double dp, const WallSet& wall_set) const {
+  if (!built_ || !(dp < INFINITY)) return true;
   double db = 0.0;
   for (std::size_t b = 0; b < wall_set.bodies().size(); ++b)
     db = std::max(db, norm(wall_set.body_offset(static_cast<int>(b)) - body_ref_[b]));

@@ -58,6 +58,13 @@ class NeighborSearch {
   /// Largest distance a particle has moved since the last build, m.
   double max_displacement(const Particles& p) const;
 
+  /// The largest squared displacement (m^2) of particles [begin, end) since
+  /// the last build; infinite before the first build. For a step that fuses
+  /// this check into its own particle loop.
+  double max_displacement2(const Particles& p, std::size_t begin, std::size_t end) const;
+  /// needs_rebuild() given max_displacement(p) (m), already computed.
+  bool needs_rebuild(double max_displacement, const WallSet& wall_set) const;
+
   /// Sorts the particles by cell and rebuilds both lists, keeping the springs
   /// of contacts that persist.
   void rebuild(Particles& p, const WallSet& wall_set);
