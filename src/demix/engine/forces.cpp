@@ -9,13 +9,25 @@
 
 namespace demix {
 
-void ForceWorkspace::Block::reserve(std::size_t n) {
+void ForceWorkspace::Columns::reserve(std::size_t n, std::size_t columns) {
   if (n <= capacity) return;
   capacity = std::max(n, 2 * capacity);
-  i.resize(capacity);
-  j.resize(capacity);
-  entry.resize(capacity);
-  out.resize(kOutputs * capacity);
+  data.resize(columns * capacity);
+}
+
+void ForceWorkspace::Block::reserve_pairs(std::size_t n) {
+  if (n <= pair.capacity) return;
+  pair.reserve(n, kPairColumns);
+  pair_i.resize(pair.capacity);
+  pair_j.resize(pair.capacity);
+  pair_entry.resize(pair.capacity);
+}
+
+void ForceWorkspace::Block::reserve_walls(std::size_t n) {
+  if (n <= wall.capacity) return;
+  wall.reserve(n, kWallColumns);
+  wall_i.resize(wall.capacity);
+  wall_entry.resize(wall.capacity);
 }
 
 void ForceWorkspace::ensure_threads(int n) {
@@ -25,81 +37,79 @@ void ForceWorkspace::ensure_threads(int n) {
 namespace {
 
 using contact::ContactState;
+using Block = ForceWorkspace::Block;
 
-/// Rows per block of the pair pass: a block's touching pairs (about 2 per
-/// row in a packed bed) and their results stay in the L1 cache.
+/// Rows per block of the pair pass: a block's contacts and their results
+/// stay in the L1 cache.
 constexpr std::uint32_t kRowsPerBlock = 64;
 
-/// Adds the wall contacts of particle i to its force f and torque t.
-template <class Law>
-void wall_contacts(const Law& law, const Particles& p, std::uint32_t i, WallList& wl,
-                   const WallSet& walls, double dt, Vec3& f, Vec3& t, std::uint64_t& count,
-                   double& max_rel) {
-  const double ri = p.radius[i];
-  for_each_wall_entry(p, i, wl, walls,
-                      [&](std::uint32_t k, const WallHit& hit, double h, bool accepted) {
-                        if (!accepted) {
-                          wl.spring[k] = Vec3{};
-                          return;
-                        }
-                        const double arm = ri - 0.5 * h;  // centre to the middle of the overlap
-                        ContactState s;
-                        s.n = hit.normal;
-                        s.overlap = h;
-                        s.r_eff = ri;
-                        s.m_eff = p.mass[i];
-                        s.v_rel = p.v[i] - arm * cross(p.w[i], hit.normal) - hit.velocity;
-                        s.dt = dt;
-                        const contact::ContactForce cf = law.wall(s, wl.spring[k]);
-                        f += cf.force;
-                        t -= arm * cross(hit.normal, cf.force);
-                        ++count;
-                        max_rel = std::max(max_rel, h / ri);
-                      });
+/// Lists the touching pairs of rows [i0, i1) in b (ascending entry) with
+/// their springs, and clears the spring and reaction of every entry of the
+/// rows: the touching ones get theirs back from the kernel. Returns the count.
+std::size_t list_touching_pairs(const Particles& p, PairList& pl, std::uint32_t i0,
+                                std::uint32_t i1, Block& b) {
+  b.reserve_pairs(pl.row_start[i1] - pl.row_start[i0]);
+  std::uint32_t* __restrict bi = b.pair_i.data();
+  std::uint32_t* __restrict bj = b.pair_j.data();
+  std::uint32_t* __restrict be = b.pair_entry.data();
+  double* __restrict sx = b.pair.column(0);
+  double* __restrict sy = b.pair.column(1);
+  double* __restrict sz = b.pair.column(2);
+  std::size_t nc = 0;
+  for (std::uint32_t i = i0; i < i1; ++i) {
+    const Vec3 xi = p.x[i];
+    const double ri = p.radius[i];
+    for (std::uint32_t e = pl.row_start[i]; e < pl.row_start[i + 1]; ++e) {
+      const std::uint32_t j = pl.partner[e];
+      const double rs = ri + p.radius[j];
+      const bool touching = norm2(xi - p.x[j]) < rs * rs;
+      // Written always, kept only when touching: no branch to mispredict.
+      const Vec3 s = pl.spring[e];
+      bi[nc] = i, bj[nc] = j, be[nc] = e;
+      sx[nc] = s.x, sy[nc] = s.y, sz[nc] = s.z;
+      nc += touching;
+      pl.spring[e] = Vec3{};
+      pl.reaction_force[e] = Vec3{};
+      pl.reaction_torque[e] = Vec3{};
+    }
+  }
+  return nc;
 }
 
-/// The contact law over every pair entry [e0, e1) of a block of rows, whose
-/// first particles are owner[e - e0]. One loop without calls, whose stores
-/// do not alias its loads: the compiler vectorises it, the law's branches
-/// becoming selects (the same values as scalar code: IEEE operations, no
-/// contraction, no reassociation). Entries that do not touch are evaluated
-/// with a zero overlap and their results replaced by zeros: their spring is
-/// dropped. Writes the spring and the reaction on j of each entry, and into
-/// b.out the force on i and arm_i n x F (zero when not touching).
-/// Returns the number of touching entries.
+/// The contact law over the nc touching pairs listed in b. One loop without
+/// calls, whose stores do not alias its loads: the compiler vectorises it,
+/// the law's branches becoming selects (the same values as the scalar code:
+/// IEEE operations, no contraction, no reassociation).
 template <class Law>
-std::size_t pair_kernel(const Law& law, const Particles& p, PairList& pl, std::uint32_t e0,
-                        std::uint32_t e1, double dt, ForceWorkspace::Block& b, double& max_rel) {
-  const double* __restrict x = components(p.x);
-  const double* __restrict v = components(p.v);
-  const double* __restrict w = components(p.w);
-  const double* __restrict r = p.radius.data();
-  const double* __restrict m = p.mass.data();
-  const std::uint32_t* __restrict partner = pl.partner.data() + e0;
-  double* __restrict spring = components(pl.spring) + 3 * std::size_t(e0);
-  double* __restrict reaction_f = components(pl.reaction_force) + 3 * std::size_t(e0);
-  double* __restrict reaction_t = components(pl.reaction_torque) + 3 * std::size_t(e0);
-  const std::uint32_t* __restrict owner = b.i.data();
-  double* __restrict fx = b.column(0);
-  double* __restrict fy = b.column(1);
-  double* __restrict fz = b.column(2);
-  double* __restrict ax = b.column(3);
-  double* __restrict ay = b.column(4);
-  double* __restrict az = b.column(5);
-  double* __restrict ratio = b.column(6);
-  std::size_t touching_count = 0;
-  const std::size_t ne = e1 - e0;
+void pair_kernel(const Law& law, std::size_t nc, double dt, const double* __restrict x,
+                 const double* __restrict v, const double* __restrict w, const double* __restrict r,
+                 const double* __restrict m, const std::uint32_t* __restrict bi,
+                 const std::uint32_t* __restrict bj, double* __restrict out, std::size_t stride) {
+  const double* __restrict sx = out;
+  const double* __restrict sy = out + stride;
+  const double* __restrict sz = out + 2 * stride;
+  double* __restrict fx = out + 3 * stride;
+  double* __restrict fy = out + 4 * stride;
+  double* __restrict fz = out + 5 * stride;
+  double* __restrict ax = out + 6 * stride;
+  double* __restrict ay = out + 7 * stride;
+  double* __restrict az = out + 8 * stride;
+  double* __restrict tx = out + 9 * stride;
+  double* __restrict ty = out + 10 * stride;
+  double* __restrict tz = out + 11 * stride;
+  double* __restrict ox = out + 12 * stride;
+  double* __restrict oy = out + 13 * stride;
+  double* __restrict oz = out + 14 * stride;
+  double* __restrict ratio = out + 15 * stride;
 #pragma GCC ivdep
-  for (std::size_t c = 0; c < ne; ++c) {
-    const std::size_t i = owner[c], j = partner[c];
+  for (std::size_t c = 0; c < nc; ++c) {
+    const std::size_t i = bi[c], j = bj[c];
     const Vec3 d{x[3 * i] - x[3 * j], x[3 * i + 1] - x[3 * j + 1], x[3 * i + 2] - x[3 * j + 2]};
     const double ri = r[i], rj = r[j], mi = m[i], mj = m[j];
     const double rs = ri + rj;
-    const double d2 = norm2(d);
-    const bool touching = d2 < rs * rs;
-    const double dist = std::sqrt(d2);
+    const double dist = std::sqrt(norm2(d));
     const Vec3 nrm = dist > 0.0 ? d * (1.0 / dist) : Vec3{0.0, 1.0, 0.0};
-    const double h = touching ? rs - dist : 0.0;
+    const double h = rs - dist;
     const double arm_i = ri - 0.5 * h, arm_j = rj - 0.5 * h;
     const Vec3 vi{v[3 * i], v[3 * i + 1], v[3 * i + 2]};
     const Vec3 vj{v[3 * j], v[3 * j + 1], v[3 * j + 2]};
@@ -114,30 +124,83 @@ std::size_t pair_kernel(const Law& law, const Particles& p, PairList& pl, std::u
     // v_j + w_j x d_j with d_j = +arm_j n.
     s.v_rel = vi - vj - arm_i * cross(wi, nrm) - arm_j * cross(wj, nrm);
     s.dt = dt;
-    Vec3 sp{spring[3 * c], spring[3 * c + 1], spring[3 * c + 2]};
+    Vec3 sp{sx[c], sy[c], sz[c]};
     const contact::ContactForce cf = law.pair(s, sp);
     // Torques d x F: both arms are along n, so both are multiples of n x F.
     const Vec3 nxf = cross(nrm, cf.force);
     const Vec3 ti = arm_i * nxf, tj = -arm_j * nxf;
-    const Vec3 f = touching ? cf.force : Vec3{};
-    const Vec3 a = touching ? ti : Vec3{};
-    const Vec3 rt = touching ? tj : Vec3{};
-    const Vec3 ns = touching ? sp : Vec3{};
-    const Vec3 rf = touching ? -cf.force : Vec3{};
-    fx[c] = f.x, fy[c] = f.y, fz[c] = f.z;
-    ax[c] = a.x, ay[c] = a.y, az[c] = a.z;
-    spring[3 * c] = ns.x, spring[3 * c + 1] = ns.y, spring[3 * c + 2] = ns.z;
-    reaction_f[3 * c] = rf.x, reaction_f[3 * c + 1] = rf.y, reaction_f[3 * c + 2] = rf.z;
-    reaction_t[3 * c] = rt.x, reaction_t[3 * c + 1] = rt.y, reaction_t[3 * c + 2] = rt.z;
-    touching_count += touching;
-    ratio[c] = touching ? h / std::min(ri, rj) : 0.0;
+    fx[c] = cf.force.x, fy[c] = cf.force.y, fz[c] = cf.force.z;
+    ax[c] = ti.x, ay[c] = ti.y, az[c] = ti.z;
+    tx[c] = tj.x, ty[c] = tj.y, tz[c] = tj.z;
+    ox[c] = sp.x, oy[c] = sp.y, oz[c] = sp.z;
+    ratio[c] = h / std::min(ri, rj);
   }
-  double mx = max_rel;
-#pragma omp simd reduction(max : mx)
-  for (std::size_t c = 0; c < ne; ++c)
-    mx = std::max(mx, ratio[c]);
-  max_rel = mx;
-  return touching_count;
+}
+
+/// Lists the wall contacts of rows [i0, i1) in b (the dedupe rule of
+/// for_each_wall_entry decides), with their geometry and springs; clears the
+/// springs of the candidates that do not touch. Returns the count.
+std::size_t list_wall_contacts(const Particles& p, WallList& wl, const WallSet& walls,
+                               std::uint32_t i0, std::uint32_t i1, Block& b, double& max_rel) {
+  b.reserve_walls(wl.row_start[i1] - wl.row_start[i0]);
+  std::size_t nw = 0;
+  for (std::uint32_t i = i0; i < i1; ++i) {
+    if (wl.row_start[i] == wl.row_start[i + 1]) continue;
+    for_each_wall_entry(
+        p, i, wl, walls, [&](std::uint32_t k, const WallHit& hit, double h, bool accepted) {
+          if (!accepted) {
+            wl.spring[k] = Vec3{};
+            return;
+          }
+          const Vec3 s = wl.spring[k];
+          const double g[10] = {hit.normal.x,   hit.normal.y,   hit.normal.z, h,   hit.velocity.x,
+                                hit.velocity.y, hit.velocity.z, s.x,          s.y, s.z};
+          for (std::size_t q = 0; q < 10; ++q)
+            b.wall.column(q)[nw] = g[q];
+          b.wall_i[nw] = i, b.wall_entry[nw] = k;
+          max_rel = std::max(max_rel, h / p.radius[i]);
+          ++nw;
+        });
+  }
+  return nw;
+}
+
+/// The contact law over the nw wall contacts listed in b (vectorised like
+/// pair_kernel): the wall is a body of infinite radius and mass.
+template <class Law>
+void wall_kernel(const Law& law, std::size_t nw, double dt, const double* __restrict v,
+                 const double* __restrict w, const double* __restrict r, const double* __restrict m,
+                 const std::uint32_t* __restrict bi, double* __restrict g, std::size_t stride) {
+  const auto col = [&](std::size_t q) { return g + q * stride; };
+  const double* __restrict nx = col(0), * __restrict ny = col(1), * __restrict nz = col(2);
+  const double* __restrict hh = col(3);
+  const double* __restrict ux = col(4), * __restrict uy = col(5), * __restrict uz = col(6);
+  const double* __restrict sx = col(7), * __restrict sy = col(8), * __restrict sz = col(9);
+  double* __restrict fx = col(10), * __restrict fy = col(11), * __restrict fz = col(12);
+  double* __restrict ax = col(13), * __restrict ay = col(14), * __restrict az = col(15);
+  double* __restrict ox = col(16), * __restrict oy = col(17), * __restrict oz = col(18);
+#pragma GCC ivdep
+  for (std::size_t c = 0; c < nw; ++c) {
+    const std::size_t i = bi[c];
+    const Vec3 n{nx[c], ny[c], nz[c]};
+    const double h = hh[c], ri = r[i];
+    const double arm = ri - 0.5 * h;  // centre to the middle of the overlap
+    const Vec3 vi{v[3 * i], v[3 * i + 1], v[3 * i + 2]};
+    const Vec3 wi{w[3 * i], w[3 * i + 1], w[3 * i + 2]};
+    ContactState s;
+    s.n = n;
+    s.overlap = h;
+    s.r_eff = ri;
+    s.m_eff = m[i];
+    s.v_rel = vi - arm * cross(wi, n) - Vec3{ux[c], uy[c], uz[c]};
+    s.dt = dt;
+    Vec3 sp{sx[c], sy[c], sz[c]};
+    const contact::ContactForce cf = law.wall(s, sp);
+    const Vec3 a = arm * cross(n, cf.force);
+    fx[c] = cf.force.x, fy[c] = cf.force.y, fz[c] = cf.force.z;
+    ax[c] = a.x, ay[c] = a.y, az[c] = a.z;
+    ox[c] = sp.x, oy[c] = sp.y, oz[c] = sp.z;
+  }
 }
 
 template <class Law>
@@ -147,34 +210,47 @@ ForceStats compute(const Law& law, Particles& p, NeighborSearch& nb, const WallS
   const std::uint32_t blocks = (n + kRowsPerBlock - 1) / kRowsPerBlock;
   PairList& pl = nb.pairs;
   WallList& wl = nb.walls;
-  std::uint64_t pair_contacts = 0, wall_contacts_total = 0;
+  std::uint64_t pair_contacts = 0, wall_contacts = 0;
   double max_rel = 0.0;
   ws.ensure_threads(omp_get_max_threads());
 
-#pragma omp parallel reduction(+ : pair_contacts, wall_contacts_total) reduction(max : max_rel)
+#pragma omp parallel reduction(+ : pair_contacts, wall_contacts) reduction(max : max_rel)
   {
-    ForceWorkspace::Block& b = ws.block(omp_get_thread_num());
+    Block& b = ws.block(omp_get_thread_num());
 #pragma omp for schedule(static)
     for (std::uint32_t blk = 0; blk < blocks; ++blk) {
       const std::uint32_t i0 = blk * kRowsPerBlock, i1 = std::min(n, i0 + kRowsPerBlock);
-      const std::uint32_t e0 = pl.row_start[i0], e1 = pl.row_start[i1];
-      b.reserve(e1 - e0);
-      for (std::uint32_t i = i0; i < i1; ++i)
-        for (std::uint32_t e = pl.row_start[i]; e < pl.row_start[i + 1]; ++e)
-          b.i[e - e0] = i;
-      pair_contacts += pair_kernel(law, p, pl, e0, e1, dt, b, max_rel);
+      const std::size_t nc = list_touching_pairs(p, pl, i0, i1, b);
+      pair_kernel(law, nc, dt, components(p.x), components(p.v), components(p.w), p.radius.data(),
+                  p.mass.data(), b.pair_i.data(), b.pair_j.data(), b.pair.data.data(),
+                  b.pair.capacity);
+      const std::size_t nw = list_wall_contacts(p, wl, walls, i0, i1, b, max_rel);
+      wall_kernel(law, nw, dt, components(p.v), components(p.w), p.radius.data(), p.mass.data(),
+                  b.wall_i.data(), b.wall.data.data(), b.wall.capacity);
+      pair_contacts += nc;
+      wall_contacts += nw;
+
       // Each row sums its own pairs in ascending order, then its walls.
-      const double* f[3] = {b.column(0), b.column(1), b.column(2)};
-      const double* a[3] = {b.column(3), b.column(4), b.column(5)};
+      const auto pc = [&](std::size_t k) { return b.pair.column(k); };
+      const auto wc = [&](std::size_t k) { return b.wall.column(k); };
+      std::size_t c = 0, q = 0;
       for (std::uint32_t i = i0; i < i1; ++i) {
         Vec3 fi{}, ti{};
-        for (std::uint32_t e = pl.row_start[i]; e < pl.row_start[i + 1]; ++e) {
-          const std::size_t c = e - e0;
-          fi += Vec3{f[0][c], f[1][c], f[2][c]};
-          ti -= Vec3{a[0][c], a[1][c], a[2][c]};
+        for (; c < nc && b.pair_i[c] == i; ++c) {
+          const std::uint32_t e = b.pair_entry[c];
+          const Vec3 f{pc(3)[c], pc(4)[c], pc(5)[c]};
+          fi += f;
+          ti -= Vec3{pc(6)[c], pc(7)[c], pc(8)[c]};
+          pl.reaction_force[e] = -f;
+          pl.reaction_torque[e] = Vec3{pc(9)[c], pc(10)[c], pc(11)[c]};
+          pl.spring[e] = Vec3{pc(12)[c], pc(13)[c], pc(14)[c]};
+          max_rel = std::max(max_rel, pc(15)[c]);
         }
-        if (wl.row_start[i] != wl.row_start[i + 1])
-          wall_contacts(law, p, i, wl, walls, dt, fi, ti, wall_contacts_total, max_rel);
+        for (; q < nw && b.wall_i[q] == i; ++q) {
+          fi += Vec3{wc(10)[q], wc(11)[q], wc(12)[q]};
+          ti -= Vec3{wc(13)[q], wc(14)[q], wc(15)[q]};
+          wl.spring[b.wall_entry[q]] = Vec3{wc(16)[q], wc(17)[q], wc(18)[q]};
+        }
         p.force[i] = fi;
         p.torque[i] = ti;
       }
@@ -195,7 +271,7 @@ ForceStats compute(const Law& law, Particles& p, NeighborSearch& nb, const WallS
   }
   ForceStats stats;
   stats.pair_contacts = pair_contacts;
-  stats.wall_contacts = wall_contacts_total;
+  stats.wall_contacts = wall_contacts;
   stats.max_relative_overlap = max_rel;
   return stats;
 }

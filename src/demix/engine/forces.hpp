@@ -83,17 +83,29 @@ void for_each_wall_entry(const Particles& p, std::uint32_t i, const WallList& wl
 /// needs: every pass overwrites what it reads.
 class ForceWorkspace {
  public:
-  /// One thread's buffers for one block of rows: the block's touching pairs
-  /// (compacted) and what the contact law returned for each.
-  struct Block {
-    std::vector<std::uint32_t> i, j, entry;
-    /// Per touching pair, structure of arrays: force on i (3), arm_i n x F (3),
-    /// torque on j (3), updated spring (3), overlap / smaller radius (1).
-    std::vector<double> out;
+  /// A growable structure of arrays: `columns` arrays of doubles of equal
+  /// length, plus index columns.
+  struct Columns {
+    std::vector<double> data;
     std::size_t capacity = 0;
-    static constexpr std::size_t kOutputs = 13;
-    void reserve(std::size_t n);
-    double* column(std::size_t k) { return out.data() + k * capacity; }
+    void reserve(std::size_t n, std::size_t columns);
+    double* column(std::size_t k) { return data.data() + k * capacity; }
+  };
+  /// One thread's buffers for one block of rows: its touching pairs and wall
+  /// contacts, listed in order, with what the contact law returned for each.
+  struct Block {
+    std::vector<std::uint32_t> pair_i, pair_j, pair_entry;
+    /// Per touching pair: spring in (3), then force on i (3), arm_i n x F
+    /// (3), torque on j (3), spring out (3), overlap / smaller radius (1).
+    Columns pair;
+    static constexpr std::size_t kPairColumns = 16;
+    std::vector<std::uint32_t> wall_i, wall_entry;
+    /// Per wall contact: normal (3), overlap (1), wall velocity (3), spring
+    /// in (3), then force (3), arm n x F (3), spring out (3).
+    Columns wall;
+    static constexpr std::size_t kWallColumns = 19;
+    void reserve_pairs(std::size_t n);
+    void reserve_walls(std::size_t n);
   };
   /// Buffers of thread t (grown when more threads run).
   Block& block(int t) { return blocks_[std::size_t(t)]; }
