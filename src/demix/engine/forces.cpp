@@ -1,5 +1,6 @@
 #include "demix/engine/forces.hpp"
 
+#include <immintrin.h>
 #include <omp.h>
 
 #include <algorithm>
@@ -45,10 +46,11 @@ constexpr std::uint32_t kRowsPerBlock = 64;
 
 /// Lists the touching pairs of rows [i0, i1) in b (ascending entry) with
 /// their springs, and clears the spring and reaction of every entry of the
-/// rows: the touching ones get theirs back from the kernel. Returns the count.
-std::size_t list_touching_pairs(const Particles& p, PairList& pl, std::uint32_t i0,
-                                std::uint32_t i1, Block& b) {
-  b.reserve_pairs(pl.row_start[i1] - pl.row_start[i0]);
+/// rows: the touching ones get theirs back after the kernel. Returns the
+/// count. The reference form; list_touching_pairs() may use the AVX-512 one.
+[[maybe_unused]] std::size_t list_touching_pairs_scalar(const Particles& p, PairList& pl,
+                                                        std::uint32_t i0, std::uint32_t i1,
+                                                        Block& b) {
   std::uint32_t* __restrict bi = b.pair_i.data();
   std::uint32_t* __restrict bj = b.pair_j.data();
   std::uint32_t* __restrict be = b.pair_entry.data();
@@ -76,15 +78,106 @@ std::size_t list_touching_pairs(const Particles& p, PairList& pl, std::uint32_t 
   return nc;
 }
 
+#if defined(__AVX512F__) && defined(__AVX512VL__) && defined(__BMI2__)
+/// list_touching_pairs_scalar() eight entries at a time (the same test, the
+/// same operations in the same order, so the same pairs): the entries of the
+/// block are taken in runs of eight whatever their rows, the touching ones
+/// compressed into the lists.
+std::size_t list_touching_pairs_avx512(const Particles& p, PairList& pl, std::uint32_t i0,
+                                       std::uint32_t i1, Block& b) {
+  const std::uint32_t e0 = pl.row_start[i0], e1 = pl.row_start[i1];
+  // The first particle of each entry, in b.pair_i for now (overwritten by
+  // the compressed list, which never runs ahead of the entry being read).
+  std::uint32_t* owner = b.pair_i.data();
+  for (std::uint32_t i = i0; i < i1; ++i)
+    for (std::uint32_t e = pl.row_start[i]; e < pl.row_start[i + 1]; ++e)
+      owner[e - e0] = i;
+  const double* x = components(p.x);
+  const double* r = p.radius.data();
+  double* spring = components(pl.spring);
+  double* rf = components(pl.reaction_force);
+  double* rt = components(pl.reaction_torque);
+  std::uint32_t* bi = b.pair_i.data();
+  std::uint32_t* bj = b.pair_j.data();
+  std::uint32_t* be = b.pair_entry.data();
+  double* sx = b.pair.column(0);
+  double* sy = b.pair.column(1);
+  double* sz = b.pair.column(2);
+  // Deinterleaving x0 y0 z0 x1 ... (three registers) into x, y and z.
+  const __m512i gx1 = _mm512_setr_epi64(0, 3, 6, 9, 12, 15, 0, 0);
+  const __m512i gx2 = _mm512_setr_epi64(0, 1, 2, 3, 4, 5, 10, 13);
+  const __m512i gy1 = _mm512_setr_epi64(1, 4, 7, 10, 13, 0, 0, 0);
+  const __m512i gy2 = _mm512_setr_epi64(0, 1, 2, 3, 4, 8, 11, 14);
+  const __m512i gz1 = _mm512_setr_epi64(2, 5, 8, 11, 14, 0, 0, 0);
+  const __m512i gz2 = _mm512_setr_epi64(0, 1, 2, 3, 4, 9, 12, 15);
+  const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  const __m512d zero = _mm512_setzero_pd();
+  std::size_t nc = 0;
+  for (std::uint32_t e = e0; e < e1; e += 8) {
+    const std::uint32_t left = e1 - e;
+    const __mmask8 m = left >= 8 ? __mmask8(0xff) : __mmask8((1u << left) - 1u);
+    const __m256i jv = _mm256_maskz_loadu_epi32(m, pl.partner.data() + e);
+    const __m256i iv = _mm256_maskz_loadu_epi32(m, owner + (e - e0));
+    const __m256i j3 = _mm256_add_epi32(_mm256_add_epi32(jv, jv), jv);
+    const __m256i i3 = _mm256_add_epi32(_mm256_add_epi32(iv, iv), iv);
+    const auto gather = [&](__m256i idx, const double* base) {
+      return _mm512_mask_i32gather_pd(zero, m, idx, base, 8);
+    };
+    const __m512d dx = _mm512_sub_pd(gather(i3, x), gather(j3, x));
+    const __m512d dy = _mm512_sub_pd(gather(i3, x + 1), gather(j3, x + 1));
+    const __m512d dz = _mm512_sub_pd(gather(i3, x + 2), gather(j3, x + 2));
+    const __m512d rs = _mm512_add_pd(gather(iv, r), gather(jv, r));
+    const __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)),
+                                     _mm512_mul_pd(dz, dz));
+    const __mmask8 t = _mm512_mask_cmp_pd_mask(m, d2, _mm512_mul_pd(rs, rs), _CMP_LT_OQ);
+    // Springs of the eight entries (24 doubles), then cleared.
+    const std::uint32_t m3 = _pdep_u32(m, 0x249249u) * 7u;
+    double* sp = spring + 3 * std::size_t(e);
+    const __m512d a = _mm512_maskz_loadu_pd(__mmask8(m3), sp);
+    const __m512d bb = _mm512_maskz_loadu_pd(__mmask8(m3 >> 8), sp + 8);
+    const __m512d c = _mm512_maskz_loadu_pd(__mmask8(m3 >> 16), sp + 16);
+    const __m512d vx = _mm512_permutex2var_pd(_mm512_permutex2var_pd(a, gx1, bb), gx2, c);
+    const __m512d vy = _mm512_permutex2var_pd(_mm512_permutex2var_pd(a, gy1, bb), gy2, c);
+    const __m512d vz = _mm512_permutex2var_pd(_mm512_permutex2var_pd(a, gz1, bb), gz2, c);
+    for (int k = 0; k < 3; ++k) {
+      const __mmask8 mk = __mmask8(m3 >> (8 * k));
+      _mm512_mask_storeu_pd(sp + 8 * k, mk, zero);
+      _mm512_mask_storeu_pd(rf + 3 * std::size_t(e) + 8 * k, mk, zero);
+      _mm512_mask_storeu_pd(rt + 3 * std::size_t(e) + 8 * k, mk, zero);
+    }
+    _mm256_mask_compressstoreu_epi32(bi + nc, t, iv);
+    _mm256_mask_compressstoreu_epi32(bj + nc, t, jv);
+    _mm256_mask_compressstoreu_epi32(be + nc, t, _mm256_add_epi32(_mm256_set1_epi32(int(e)), lane));
+    _mm512_mask_compressstoreu_pd(sx + nc, t, vx);
+    _mm512_mask_compressstoreu_pd(sy + nc, t, vy);
+    _mm512_mask_compressstoreu_pd(sz + nc, t, vz);
+    nc += std::size_t(__builtin_popcount(t));
+  }
+  return nc;
+}
+#endif
+
+[[gnu::noinline]] std::size_t list_touching_pairs(const Particles& p, PairList& pl,
+                                                  std::uint32_t i0, std::uint32_t i1, Block& b) {
+  b.reserve_pairs(pl.row_start[i1] - pl.row_start[i0] + 8);
+#if defined(__AVX512F__) && defined(__AVX512VL__) && defined(__BMI2__)
+  return list_touching_pairs_avx512(p, pl, i0, i1, b);
+#else
+  return list_touching_pairs_scalar(p, pl, i0, i1, b);
+#endif
+}
+
 /// The contact law over the nc touching pairs listed in b. One loop without
 /// calls, whose stores do not alias its loads: the compiler vectorises it,
 /// the law's branches becoming selects (the same values as the scalar code:
 /// IEEE operations, no contraction, no reassociation).
 template <class Law>
-void pair_kernel(const Law& law, std::size_t nc, double dt, const double* __restrict x,
-                 const double* __restrict v, const double* __restrict w, const double* __restrict r,
-                 const double* __restrict m, const std::uint32_t* __restrict bi,
-                 const std::uint32_t* __restrict bj, double* __restrict out, std::size_t stride) {
+[[gnu::noinline]] void pair_kernel(const Law& law, std::size_t nc, double dt,
+                                   const double* __restrict x, const double* __restrict v,
+                                   const double* __restrict w, const double* __restrict r,
+                                   const double* __restrict m, const std::uint32_t* __restrict bi,
+                                   const std::uint32_t* __restrict bj, double* __restrict out,
+                                   std::size_t stride) {
   const double* __restrict sx = out;
   const double* __restrict sy = out + stride;
   const double* __restrict sz = out + 2 * stride;
@@ -140,8 +233,9 @@ void pair_kernel(const Law& law, std::size_t nc, double dt, const double* __rest
 /// Lists the wall contacts of rows [i0, i1) in b (the dedupe rule of
 /// for_each_wall_entry decides), with their geometry and springs; clears the
 /// springs of the candidates that do not touch. Returns the count.
-std::size_t list_wall_contacts(const Particles& p, WallList& wl, const WallSet& walls,
-                               std::uint32_t i0, std::uint32_t i1, Block& b, double& max_rel) {
+[[gnu::noinline]] std::size_t list_wall_contacts(const Particles& p, WallList& wl,
+                                                 const WallSet& walls, std::uint32_t i0,
+                                                 std::uint32_t i1, Block& b, double& max_rel) {
   b.reserve_walls(wl.row_start[i1] - wl.row_start[i0]);
   std::size_t nw = 0;
   for (std::uint32_t i = i0; i < i1; ++i) {
@@ -168,9 +262,11 @@ std::size_t list_wall_contacts(const Particles& p, WallList& wl, const WallSet& 
 /// The contact law over the nw wall contacts listed in b (vectorised like
 /// pair_kernel): the wall is a body of infinite radius and mass.
 template <class Law>
-void wall_kernel(const Law& law, std::size_t nw, double dt, const double* __restrict v,
-                 const double* __restrict w, const double* __restrict r, const double* __restrict m,
-                 const std::uint32_t* __restrict bi, double* __restrict g, std::size_t stride) {
+[[gnu::noinline]] void wall_kernel(const Law& law, std::size_t nw, double dt,
+                                   const double* __restrict v, const double* __restrict w,
+                                   const double* __restrict r, const double* __restrict m,
+                                   const std::uint32_t* __restrict bi, double* __restrict g,
+                                   std::size_t stride) {
   const auto col = [&](std::size_t q) { return g + q * stride; };
   const double* __restrict nx = col(0), * __restrict ny = col(1), * __restrict nz = col(2);
   const double* __restrict hh = col(3);
