@@ -64,9 +64,11 @@ BENCHMARK(BM_ContactLaw);
 /// The whole force pass (pairs, walls, gravity; no rebuild).
 void BM_ForcePass(benchmark::State& state) {
   Simulation sim = settled_simulation(tiles_x(tiles(state)), tiles_z(tiles(state)));
+  ForceWorkspace workspace;
   for (auto _ : state) {
-    const ForceStats s = compute_forces(sim.config().law, sim.particles(), sim.neighbors(),
-                                        sim.walls(), sim.config().gravity, sim.config().dt);
+    const ForceStats s =
+        compute_forces(sim.config().law, sim.particles(), sim.neighbors(), sim.walls(),
+                       sim.config().gravity, sim.config().dt, workspace);
     benchmark::DoNotOptimize(s);
   }
   state.SetItemsProcessed(std::int64_t(state.iterations()) * std::int64_t(sim.particles().size()));
@@ -91,10 +93,8 @@ void BM_Gear6(benchmark::State& state) {
   Particles& p = sim.particles();
   const double dt = sim.config().dt, inv_dt = 1.0 / dt;
   for (auto _ : state) {
-    for (std::size_t i = 0; i < p.size(); ++i)
-      gear6::predict(p, i, dt, inv_dt);
-    for (std::size_t i = 0; i < p.size(); ++i)
-      gear6::correct(p, i, dt, inv_dt);
+    gear6::predict_range(p, 0, p.size(), dt, inv_dt);
+    gear6::correct_range(p, 0, p.size(), dt, inv_dt);
     benchmark::ClobberMemory();
   }
   state.SetItemsProcessed(std::int64_t(state.iterations()) * std::int64_t(p.size()));

@@ -301,7 +301,7 @@ template <class Law>
 
 template <class Law>
 ForceStats compute(const Law& law, Particles& p, NeighborSearch& nb, const WallSet& walls,
-                   const Vec3& gravity, double dt, ForceWorkspace& ws) {
+                   const Vec3& gravity, double dt, ForceWorkspace& ws, ForcesDone done) {
   const std::uint32_t n = static_cast<std::uint32_t>(p.size());
   const std::uint32_t blocks = (n + kRowsPerBlock - 1) / kRowsPerBlock;
   PairList& pl = nb.pairs;
@@ -354,15 +354,19 @@ ForceStats compute(const Law& law, Particles& p, NeighborSearch& nb, const WallS
 
     // Gather the reactions in the fixed order of the transposed list.
 #pragma omp for schedule(static)
-    for (std::uint32_t j = 0; j < n; ++j) {
-      Vec3 f = p.force[j], t = p.torque[j];
-      for (std::uint32_t c = pl.col_start[j]; c < pl.col_start[j + 1]; ++c) {
-        const std::uint32_t e = pl.col_entry[c];
-        f += pl.reaction_force[e];
-        t += pl.reaction_torque[e];
+    for (std::uint32_t blk = 0; blk < blocks; ++blk) {
+      const std::uint32_t j0 = blk * kRowsPerBlock, j1 = std::min(n, j0 + kRowsPerBlock);
+      for (std::uint32_t j = j0; j < j1; ++j) {
+        Vec3 f = p.force[j], t = p.torque[j];
+        for (std::uint32_t c = pl.col_start[j]; c < pl.col_start[j + 1]; ++c) {
+          const std::uint32_t e = pl.col_entry[c];
+          f += pl.reaction_force[e];
+          t += pl.reaction_torque[e];
+        }
+        p.force[j] = f + p.mass[j] * gravity;
+        p.torque[j] = t;
       }
-      p.force[j] = f + p.mass[j] * gravity;
-      p.torque[j] = t;
+      done(j0, j1);
     }
   }
   ForceStats stats;
@@ -376,9 +380,9 @@ ForceStats compute(const Law& law, Particles& p, NeighborSearch& nb, const WallS
 
 ForceStats compute_forces(const contact::ContactLaw& law, Particles& p, NeighborSearch& nb,
                           const WallSet& walls, const Vec3& gravity, double dt,
-                          ForceWorkspace& workspace) {
-  return std::visit([&](const auto& l) { return compute(l, p, nb, walls, gravity, dt, workspace); },
-                    law);
+                          ForceWorkspace& workspace, ForcesDone done) {
+  return std::visit(
+      [&](const auto& l) { return compute(l, p, nb, walls, gravity, dt, workspace, done); }, law);
 }
 
 ForceStats compute_forces(const contact::ContactLaw& law, Particles& p, NeighborSearch& nb,

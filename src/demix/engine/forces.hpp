@@ -115,6 +115,17 @@ class ForceWorkspace {
   std::vector<Block> blocks_;
 };
 
+/// Work to do on particles [begin, end) as soon as their forces are final,
+/// inside the force pass's parallel loop, while their data are in cache (the
+/// integrator's corrector). A function pointer and its context: no allocation.
+struct ForcesDone {
+  void (*call)(void* context, std::size_t begin, std::size_t end) = nullptr;
+  void* context = nullptr;
+  void operator()(std::size_t begin, std::size_t end) const {
+    if (call) call(context, begin, end);
+  }
+};
+
 /// Computes p.force and p.torque from all contacts (neighbour lists must be
 /// valid) and gravity (m/s^2), updating every contact's tangential spring.
 ///
@@ -130,9 +141,10 @@ class ForceWorkspace {
 /// vectorises (the contact law is inlined and its branches become selects):
 /// first the block's touching pairs are listed, then the law runs over them,
 /// then each row sums its own results in order.
+/// `done` is called once for each block of particles whose forces are final.
 ForceStats compute_forces(const contact::ContactLaw& law, Particles& p, NeighborSearch& nb,
                           const WallSet& walls, const Vec3& gravity, double dt,
-                          ForceWorkspace& workspace);
+                          ForceWorkspace& workspace, ForcesDone done = {});
 
 /// The same with a temporary workspace (tests, tools).
 ForceStats compute_forces(const contact::ContactLaw& law, Particles& p, NeighborSearch& nb,

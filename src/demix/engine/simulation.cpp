@@ -49,14 +49,31 @@ void Simulation::rebuild_if_needed() {
   if (neighbors_.needs_rebuild(particles_, walls_)) neighbors_.rebuild(particles_, walls_);
 }
 
-void Simulation::evaluate_forces() {
+void Simulation::evaluate_forces(ForcesDone done) {
   stats_ = compute_forces(config_.law, particles_, neighbors_, walls_, config_.gravity, config_.dt,
-                          workspace_);
+                          workspace_, done);
 }
 
 namespace {
-/// Particles per chunk of the integrator loops.
+
+/// Particles per chunk of the predictor loop.
 constexpr std::size_t kChunk = 256;
+
+/// The corrector, run by the force pass on each block as its forces are done.
+struct Corrector {
+  Particles* p;
+  double dt, inv_dt;
+  static void gear6(void* self, std::size_t b, std::size_t e) {
+    const auto& c = *static_cast<Corrector*>(self);
+    gear6::correct_range(*c.p, b, e, c.dt, c.inv_dt);
+  }
+  static void verlet(void* self, std::size_t b, std::size_t e) {
+    const auto& c = *static_cast<Corrector*>(self);
+    for (std::size_t i = b; i < e; ++i)
+      verlet::second_half(*c.p, i, c.dt);
+  }
+};
+
 }  // namespace
 
 void Simulation::step() {
@@ -83,17 +100,10 @@ void Simulation::step() {
   ++steps_since_origin_;
   place_bodies();
   if (neighbors_.needs_rebuild(std::sqrt(max_d2), walls_)) neighbors_.rebuild(particles_, walls_);
-  evaluate_forces();
-#pragma omp parallel for schedule(static)
-  for (std::size_t c = 0; c < chunks; ++c) {
-    const std::size_t b = c * kChunk, e = std::min(n, b + kChunk);
-    if (gear) {
-      gear6::correct_range(particles_, b, e, dt, inv_dt);
-    } else {
-      for (std::size_t i = b; i < e; ++i)
-        verlet::second_half(particles_, i, dt);
-    }
-  }
+  // Forces at the predicted state, each block corrected as soon as its
+  // forces are final.
+  Corrector corrector{&particles_, dt, inv_dt};
+  evaluate_forces({gear ? &Corrector::gear6 : &Corrector::verlet, &corrector});
 }
 
 double Simulation::mean_relative_overlap() const {

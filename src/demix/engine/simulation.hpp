@@ -66,7 +66,7 @@ class Simulation {
  private:
   void place_bodies();
   void rebuild_if_needed();
-  void evaluate_forces();
+  void evaluate_forces(ForcesDone done = {});
 
   Particles particles_;
   WallSet walls_;
