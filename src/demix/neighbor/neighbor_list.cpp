@@ -4,27 +4,11 @@
 #include <cmath>
 #include <numeric>
 
+#include <omp.h>
+
 namespace demix {
 
 namespace {
-
-/// A contact carried over a rebuild: (row, column) in the new order and spring.
-struct Carried {
-  std::uint32_t row, col;
-  Vec3 spring;
-};
-
-/// Sorts carried contacts by (row, col) and returns CSR offsets by row.
-std::vector<std::uint32_t> index_rows(std::vector<Carried>& c, std::size_t rows) {
-  std::sort(c.begin(), c.end(), [](const Carried& a, const Carried& b) {
-    return a.row != b.row ? a.row < b.row : a.col < b.col;
-  });
-  std::vector<std::uint32_t> start(rows + 1, 0);
-  for (const Carried& k : c)
-    ++start[k.row + 1];
-  std::partial_sum(start.begin(), start.end(), start.begin());
-  return start;
-}
 
 /// Uniform grid of cubic cells over the particles' bounding box.
 struct Grid {
@@ -89,22 +73,55 @@ bool NeighborSearch::needs_rebuild(double dp, const WallSet& wall_set) const {
   return 2.0 * dp > skin_ || dp + db > skin_;
 }
 
+namespace {
+
+/// The spring an old list holds for the pair of old indices (a, b), seen
+/// from a: a pair's spring belongs to its lower index, so it flips sign when
+/// the order of the pair flips. Zero if the pair was not listed.
+Vec3 old_pair_spring(const std::vector<std::uint32_t>& row_start,
+                     const std::vector<std::uint32_t>& partner, const std::vector<Vec3>& spring,
+                     std::uint32_t a, std::uint32_t b) {
+  const std::uint32_t lo = std::min(a, b), hi = std::max(a, b);
+  for (std::uint32_t e = row_start[lo]; e < row_start[lo + 1]; ++e) {
+    if (partner[e] < hi) continue;
+    if (partner[e] > hi) break;  // rows are sorted
+    return a < b ? spring[e] : -spring[e];
+  }
+  return Vec3{};
+}
+
+/// The spring an old wall list holds for (old particle i, element el).
+Vec3 old_wall_spring(const std::vector<std::uint32_t>& row_start,
+                     const std::vector<std::uint32_t>& element, const std::vector<Vec3>& spring,
+                     std::uint32_t i, std::uint32_t el) {
+  for (std::uint32_t e = row_start[i]; e < row_start[i + 1]; ++e)
+    if (element[e] == el) return spring[e];
+  return Vec3{};
+}
+
+/// Thread t's share [begin, end) of n rows.
+std::pair<std::uint32_t, std::uint32_t> share(std::uint32_t n, int t, int threads) {
+  const auto at = [&](int k) {
+    return std::uint32_t(std::uint64_t(n) * std::uint64_t(k) / std::uint64_t(threads));
+  };
+  return {at(t), at(t + 1)};
+}
+
+}  // namespace
+
 void NeighborSearch::rebuild(Particles& p, const WallSet& wall_set) {
-  const std::size_t n = p.size();
+  const std::uint32_t n = static_cast<std::uint32_t>(p.size());
   ++rebuilds_;
 
-  // 1. Remember the springs of current contacts, by old index.
-  std::vector<Carried> pair_springs, wall_springs;
-  if (built_ && pairs.row_start.size() == n + 1) {
-    for (std::uint32_t i = 0; i < n; ++i)
-      for (std::uint32_t e = pairs.row_start[i]; e < pairs.row_start[i + 1]; ++e)
-        if (pairs.spring[e] != Vec3{})
-          pair_springs.push_back({i, pairs.partner[e], pairs.spring[e]});
-    for (std::uint32_t i = 0; i < n; ++i)
-      for (std::uint32_t e = walls.row_start[i]; e < walls.row_start[i + 1]; ++e)
-        if (walls.spring[e] != Vec3{})
-          wall_springs.push_back({i, walls.element[e], walls.spring[e]});
-  }
+  // 1. Keep the old lists, indexed by the old particle order, to carry the
+  //    springs of contacts that persist.
+  const bool carry = built_ && pairs.row_start.size() == n + 1 && walls.row_start.size() == n + 1;
+  old_.pair_row.swap(pairs.row_start);
+  old_.partner.swap(pairs.partner);
+  old_.pair_spring.swap(pairs.spring);
+  old_.wall_row.swap(walls.row_start);
+  old_.element.swap(walls.element);
+  old_.wall_spring.swap(walls.spring);
 
   if (n == 0) {
     pairs = {};
@@ -122,38 +139,27 @@ void NeighborSearch::rebuild(Particles& p, const WallSet& wall_set) {
   const std::size_t cells = std::size_t(grid.nx) * grid.ny * grid.nz;
   cell_of_.resize(n);
   cell_start_.assign(cells + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::uint32_t i = 0; i < n; ++i) {
     cell_of_[i] = grid.cell(p.x[i]);
     ++cell_start_[cell_of_[i] + 1];
   }
   std::partial_sum(cell_start_.begin(), cell_start_.end(), cell_start_.begin());
   order_.resize(n);
-  {
-    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::uint32_t i = 0; i < n; ++i)
-      order_[fill[cell_of_[i]]++] = i;
-  }
-  p.permute(order_);
-  std::vector<std::uint32_t> old_to_new(n);
+  fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::uint32_t i = 0; i < n; ++i)
+    order_[fill_[cell_of_[i]]++] = i;
+  p.permute(order_, scratch_);
+  // Cells in the new order (a cell is a function of the position, which moved
+  // with its particle).
+  fill_.resize(n);
   for (std::uint32_t k = 0; k < n; ++k)
-    old_to_new[order_[k]] = k;
-  for (std::uint32_t k = 0; k < n; ++k)
-    cell_of_[k] = grid.cell(p.x[k]);
+    fill_[k] = cell_of_[order_[k]];
+  cell_of_.swap(fill_);
 
-  // Carried springs in the new numbering; a pair's spring belongs to its
-  // lower index, so it flips sign when the order of the pair flips.
-  for (Carried& c : pair_springs) {
-    std::uint32_t a = old_to_new[c.row], b = old_to_new[c.col];
-    if (a > b) std::swap(a, b), c.spring = -c.spring;
-    c.row = a, c.col = b;
-  }
-  for (Carried& c : wall_springs)
-    c.row = old_to_new[c.row];
-  const auto pair_start = index_rows(pair_springs, n);
-  const auto wall_start = index_rows(wall_springs, n);
-
-  // 3. Pair rows: count, then fill. Neighbour cells are visited in ascending
-  //    cell order, which is ascending particle order: rows come out sorted.
+  // 3. Pair rows, each thread its share of rows in one pass into a buffer of
+  //    its own, then copied in place. Neighbour cells are visited in
+  //    ascending cell order, which is ascending particle order: rows come
+  //    out sorted.
   const auto for_each_candidate = [&](std::uint32_t i, auto&& visit) {
     const std::uint32_t c = cell_of_[i];
     const int cx = int(c % grid.nx), cy = int(c / grid.nx % grid.ny),
@@ -175,60 +181,65 @@ void NeighborSearch::rebuild(Particles& p, const WallSet& wall_set) {
   };
 
   pairs.row_start.assign(n + 1, 0);
-#pragma omp parallel for schedule(static)
-  for (std::uint32_t i = 0; i < n; ++i) {
-    std::uint32_t count = 0;
-    for_each_candidate(i, [&](std::uint32_t) { ++count; });
-    pairs.row_start[i + 1] = count;
-  }
-  std::partial_sum(pairs.row_start.begin(), pairs.row_start.end(), pairs.row_start.begin());
-  const std::size_t entries = pairs.row_start[n];
-  pairs.partner.resize(entries);
-  pairs.spring.assign(entries, Vec3{});
-  pairs.reaction_force.assign(entries, Vec3{});
-  pairs.reaction_torque.assign(entries, Vec3{});
-#pragma omp parallel for schedule(static)
-  for (std::uint32_t i = 0; i < n; ++i) {
-    std::uint32_t e = pairs.row_start[i];
-    std::uint32_t k = pair_start[i];
-    for_each_candidate(i, [&](std::uint32_t j) {
-      while (k < pair_start[i + 1] && pair_springs[k].col < j)
-        ++k;
-      if (k < pair_start[i + 1] && pair_springs[k].col == j)
-        pairs.spring[e] = pair_springs[k].spring;
-      pairs.partner[e++] = j;
-    });
+  walls.row_start.assign(n + 1, 0);
+#pragma omp parallel
+  {
+    const int threads = omp_get_num_threads(), t = omp_get_thread_num();
+#pragma omp single
+    local_.resize(std::size_t(threads));
+    std::vector<std::uint32_t>& mine = local_[std::size_t(t)];
+    const auto [b, e] = share(n, t, threads);
+    mine.clear();
+    for (std::uint32_t i = b; i < e; ++i) {
+      const std::size_t before = mine.size();
+      for_each_candidate(i, [&](std::uint32_t j) { mine.push_back(j); });
+      pairs.row_start[i + 1] = std::uint32_t(mine.size() - before);
+      std::uint32_t w = 0;
+      for (std::uint32_t el = 0; el < wall_set.size(); ++el)
+        w += wall_set.closest(el, p.x[i]).distance < p.radius[i] + skin_;
+      walls.row_start[i + 1] = w;
+    }
+#pragma omp barrier
+#pragma omp single
+    {
+      std::partial_sum(pairs.row_start.begin(), pairs.row_start.end(), pairs.row_start.begin());
+      std::partial_sum(walls.row_start.begin(), walls.row_start.end(), walls.row_start.begin());
+      pairs.partner.resize(pairs.row_start[n]);
+      pairs.spring.resize(pairs.row_start[n]);
+      pairs.reaction_force.resize(pairs.row_start[n]);
+      pairs.reaction_torque.resize(pairs.row_start[n]);
+      walls.element.resize(walls.row_start[n]);
+      walls.spring.resize(walls.row_start[n]);
+    }
+    std::copy(mine.begin(), mine.end(), pairs.partner.begin() + pairs.row_start[b]);
+    for (std::uint32_t i = b; i < e; ++i) {
+      for (std::uint32_t k = pairs.row_start[i]; k < pairs.row_start[i + 1]; ++k) {
+        pairs.spring[k] = carry ? old_pair_spring(old_.pair_row, old_.partner, old_.pair_spring,
+                                                  order_[i], order_[pairs.partner[k]])
+                                : Vec3{};
+        pairs.reaction_force[k] = pairs.reaction_torque[k] = Vec3{};
+      }
+      std::uint32_t k = walls.row_start[i];
+      for (std::uint32_t el = 0; el < wall_set.size(); ++el) {
+        if (wall_set.closest(el, p.x[i]).distance >= p.radius[i] + skin_) continue;
+        walls.element[k] = el;
+        walls.spring[k++] =
+            carry ? old_wall_spring(old_.wall_row, old_.element, old_.wall_spring, order_[i], el)
+                  : Vec3{};
+      }
+    }
   }
 
-  // Transpose, filled in ascending entry order.
+  // 4. Transpose, filled in ascending entry order.
+  const std::size_t entries = pairs.row_start[n];
   pairs.col_start.assign(n + 1, 0);
   for (std::uint32_t j : pairs.partner)
     ++pairs.col_start[j + 1];
   std::partial_sum(pairs.col_start.begin(), pairs.col_start.end(), pairs.col_start.begin());
   pairs.col_entry.resize(entries);
-  {
-    std::vector<std::uint32_t> fill(pairs.col_start.begin(), pairs.col_start.end() - 1);
-    for (std::uint32_t e = 0; e < entries; ++e)
-      pairs.col_entry[fill[pairs.partner[e]]++] = e;
-  }
-
-  // 4. Wall rows.
-  WallList& wl = walls;
-  wl.row_start.assign(n + 1, 0);
-  wl.element.clear();
-  wl.spring.clear();
-  for (std::uint32_t i = 0; i < n; ++i) {
-    std::uint32_t k = wall_start[i];
-    for (std::uint32_t el = 0; el < wall_set.size(); ++el) {
-      if (wall_set.closest(el, p.x[i]).distance >= p.radius[i] + skin_) continue;
-      while (k < wall_start[i + 1] && wall_springs[k].col < el)
-        ++k;
-      const bool carried = k < wall_start[i + 1] && wall_springs[k].col == el;
-      wl.element.push_back(el);
-      wl.spring.push_back(carried ? wall_springs[k].spring : Vec3{});
-    }
-    wl.row_start[i + 1] = static_cast<std::uint32_t>(wl.element.size());
-  }
+  fill_.assign(pairs.col_start.begin(), pairs.col_start.end() - 1);
+  for (std::uint32_t e = 0; e < entries; ++e)
+    pairs.col_entry[fill_[pairs.partner[e]]++] = e;
 
   // 5. Reference state for the rebuild criterion.
   x_ref_ = p.x;

@@ -90,8 +90,16 @@ class NeighborSearch {
   std::uint64_t rebuilds_ = 0;
   std::vector<Vec3> x_ref_;     ///< positions at the last build
   std::vector<Vec3> body_ref_;  ///< body offsets at the last build
-  // Reused buffers.
-  std::vector<std::uint32_t> cell_of_, cell_start_, order_;
+  // Buffers of rebuild(), kept to be reused (they hold nothing a checkpoint
+  // needs): the lists of the previous build while the new ones are made,
+  // the cell sort, each thread's rows, the permutation's spare arrays.
+  struct OldLists {
+    std::vector<std::uint32_t> pair_row, partner, wall_row, element;
+    std::vector<Vec3> pair_spring, wall_spring;
+  } old_;
+  std::vector<std::uint32_t> cell_of_, cell_start_, order_, fill_;
+  std::vector<std::vector<std::uint32_t>> local_;
+  Particles::PermuteScratch scratch_;
 };
 
 }  // namespace demix

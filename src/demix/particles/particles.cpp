@@ -38,6 +38,31 @@ void Particles::permute(const std::vector<std::uint32_t>& new_to_old) {
   });
 }
 
+void Particles::permute(const std::vector<std::uint32_t>& new_to_old, PermuteScratch& scratch) {
+  const std::size_t n = new_to_old.size();
+  const auto spare = [&](auto& field) -> auto& {
+    using T = typename std::remove_reference_t<decltype(field)>::value_type;
+    if constexpr (std::is_same_v<T, std::int64_t>)
+      return scratch.i64;
+    else if constexpr (std::is_same_v<T, double>)
+      return scratch.f64;
+    else
+      return scratch.v3;
+  };
+#pragma omp parallel
+  for_each_field([&](std::string_view, auto& field) {
+    if (field.empty()) return;  // the same test on every thread
+    auto& out = spare(field);
+#pragma omp single
+    out.resize(n);
+#pragma omp for schedule(static)
+    for (std::size_t k = 0; k < n; ++k)
+      out[k] = field[new_to_old[k]];
+#pragma omp single
+    field.swap(out);
+  });
+}
+
 void Particles::set_gear_storage(bool enabled) {
   const std::size_t n = enabled ? size() : 0;
   for (auto& d : x_deriv)

@@ -20,18 +20,18 @@ namespace demix {
 
 struct Particles {
   // --- constants of each particle ---
-  std::vector<std::int64_t> id;      ///< user-visible id (from the file, or 1..N)
-  std::vector<double> radius;        ///< m
-  std::vector<double> mass;          ///< kg, 4/3 pi r^3 rho
-  std::vector<double> inv_mass;      ///< 1/kg
-  std::vector<double> inv_inertia;   ///< 1/(kg m^2), I = 2/5 m r^2
+  std::vector<std::int64_t> id;     ///< user-visible id (from the file, or 1..N)
+  std::vector<double> radius;       ///< m
+  std::vector<double> mass;         ///< kg, 4/3 pi r^3 rho
+  std::vector<double> inv_mass;     ///< 1/kg
+  std::vector<double> inv_inertia;  ///< 1/(kg m^2), I = 2/5 m r^2
 
   // --- state (solver-hot) ---
-  std::vector<Vec3> x;               ///< centre position, m
-  std::vector<Vec3> v;               ///< velocity, m/s
-  std::vector<Vec3> w;               ///< angular velocity, rad/s
-  std::vector<Vec3> force;           ///< total force of the last evaluation, N
-  std::vector<Vec3> torque;          ///< total torque of the last evaluation, N m
+  std::vector<Vec3> x;       ///< centre position, m
+  std::vector<Vec3> v;       ///< velocity, m/s
+  std::vector<Vec3> w;       ///< angular velocity, rad/s
+  std::vector<Vec3> force;   ///< total force of the last evaluation, N
+  std::vector<Vec3> torque;  ///< total torque of the last evaluation, N m
 
   /// Higher time derivatives kept by the Gear predictor-corrector, scaled as in
   /// Allen & Tildesley: x_deriv[k-2] = dt^k/k! d^k x/dt^k for k = 2..5 and
@@ -57,8 +57,10 @@ struct Particles {
     f("torque", torque);
     static constexpr std::string_view kXd[4] = {"x_d2", "x_d3", "x_d4", "x_d5"};
     static constexpr std::string_view kWd[4] = {"w_d1", "w_d2", "w_d3", "w_d4"};
-    for (int k = 0; k < 4; ++k) f(kXd[k], x_deriv[k]);
-    for (int k = 0; k < 4; ++k) f(kWd[k], w_deriv[k]);
+    for (int k = 0; k < 4; ++k)
+      f(kXd[k], x_deriv[k]);
+    for (int k = 0; k < 4; ++k)
+      f(kWd[k], w_deriv[k]);
   }
 
   /// Appends one sphere of the given density (kg/m^3) at rest.
@@ -67,6 +69,17 @@ struct Particles {
 
   /// Reorders all arrays: element k of the result is old element new_to_old[k].
   void permute(const std::vector<std::uint32_t>& new_to_old);
+
+  /// Buffers for permute(): one spare array per element type, swapped with
+  /// each field in turn, so that repeated reorderings do not allocate.
+  struct PermuteScratch {
+    std::vector<std::int64_t> i64;
+    std::vector<double> f64;
+    std::vector<Vec3> v3;
+  };
+  /// permute() with the copies spread over the OpenMP threads (call it from
+  /// serial code) and no allocation once the scratch has grown.
+  void permute(const std::vector<std::uint32_t>& new_to_old, PermuteScratch& scratch);
 
   /// Allocates (zeroed) or frees the Gear derivative arrays.
   void set_gear_storage(bool enabled);
