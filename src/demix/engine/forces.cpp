@@ -31,6 +31,11 @@ void ForceWorkspace::Block::reserve_walls(std::size_t n) {
   wall_entry.resize(wall.capacity);
 }
 
+void ForceWorkspace::reserve_entries(std::size_t entries) {
+  reaction.reserve(entries + 1, 6);
+  if (slot.size() < entries) slot.resize(std::max(entries, 2 * slot.size()));
+}
+
 void ForceWorkspace::ensure_threads(int n) {
   if (blocks_.size() < std::size_t(n)) blocks_.resize(std::size_t(n));
 }
@@ -45,34 +50,42 @@ using Block = ForceWorkspace::Block;
 constexpr std::uint32_t kRowsPerBlock = 64;
 
 /// Lists the touching pairs of rows [i0, i1) in b (ascending entry) with
-/// their springs, and clears the spring and reaction of every entry of the
-/// rows: the touching ones get theirs back after the kernel. Returns the
-/// count. The reference form; list_touching_pairs() may use the AVX-512 one.
+/// their geometry (x_i - x_j, its square, the radii) and springs, gives each
+/// its reaction slot (slot0, slot0 + 1, ...; `zero_slot` for the entries that
+/// do not touch) and clears the springs of the entries that do not touch.
+/// Returns the count. The reference form; list_touching_pairs() may use the
+/// AVX-512 one.
 [[maybe_unused]] std::size_t list_touching_pairs_scalar(const Particles& p, PairList& pl,
                                                         std::uint32_t i0, std::uint32_t i1,
-                                                        Block& b) {
+                                                        Block& b, std::uint32_t* slot,
+                                                        std::uint32_t zero_slot) {
+  const std::uint32_t e0 = pl.row_start[i0];
   std::uint32_t* __restrict bi = b.pair_i.data();
   std::uint32_t* __restrict bj = b.pair_j.data();
   std::uint32_t* __restrict be = b.pair_entry.data();
-  double* __restrict sx = b.pair.column(0);
-  double* __restrict sy = b.pair.column(1);
-  double* __restrict sz = b.pair.column(2);
+  double* col[9];
+  for (std::size_t k = 0; k < 9; ++k)
+    col[k] = b.pair.column(k);
   std::size_t nc = 0;
   for (std::uint32_t i = i0; i < i1; ++i) {
     const Vec3 xi = p.x[i];
     const double ri = p.radius[i];
     for (std::uint32_t e = pl.row_start[i]; e < pl.row_start[i + 1]; ++e) {
       const std::uint32_t j = pl.partner[e];
-      const double rs = ri + p.radius[j];
-      const bool touching = norm2(xi - p.x[j]) < rs * rs;
+      const double rj = p.radius[j];
+      const double rs = ri + rj;
+      const Vec3 d = xi - p.x[j];
+      const double d2 = norm2(d);
+      const bool touching = d2 < rs * rs;
       // Written always, kept only when touching: no branch to mispredict.
       const Vec3 s = pl.spring[e];
+      const double g[9] = {d.x, d.y, d.z, d2, ri, rj, s.x, s.y, s.z};
+      for (std::size_t k = 0; k < 9; ++k)
+        col[k][nc] = g[k];
       bi[nc] = i, bj[nc] = j, be[nc] = e;
-      sx[nc] = s.x, sy[nc] = s.y, sz[nc] = s.z;
+      slot[e] = touching ? e0 + std::uint32_t(nc) : zero_slot;
       nc += touching;
-      pl.spring[e] = Vec3{};
-      pl.reaction_force[e] = Vec3{};
-      pl.reaction_torque[e] = Vec3{};
+      if (!touching) pl.spring[e] = Vec3{};
     }
   }
   return nc;
@@ -80,11 +93,12 @@ constexpr std::uint32_t kRowsPerBlock = 64;
 
 #if defined(__AVX512F__) && defined(__AVX512VL__) && defined(__BMI2__)
 /// list_touching_pairs_scalar() eight entries at a time (the same test, the
-/// same operations in the same order, so the same pairs): the entries of the
-/// block are taken in runs of eight whatever their rows, the touching ones
-/// compressed into the lists.
+/// same operations in the same order, so the same pairs and values): the
+/// entries of the block are taken in runs of eight whatever their rows, the
+/// touching ones compressed into the lists.
 std::size_t list_touching_pairs_avx512(const Particles& p, PairList& pl, std::uint32_t i0,
-                                       std::uint32_t i1, Block& b) {
+                                       std::uint32_t i1, Block& b, std::uint32_t* slot,
+                                       std::uint32_t zero_slot) {
   const std::uint32_t e0 = pl.row_start[i0], e1 = pl.row_start[i1];
   // The first particle of each entry, in b.pair_i for now (overwritten by
   // the compressed list, which never runs ahead of the entry being read).
@@ -95,14 +109,12 @@ std::size_t list_touching_pairs_avx512(const Particles& p, PairList& pl, std::ui
   const double* x = components(p.x);
   const double* r = p.radius.data();
   double* spring = components(pl.spring);
-  double* rf = components(pl.reaction_force);
-  double* rt = components(pl.reaction_torque);
   std::uint32_t* bi = b.pair_i.data();
   std::uint32_t* bj = b.pair_j.data();
   std::uint32_t* be = b.pair_entry.data();
-  double* sx = b.pair.column(0);
-  double* sy = b.pair.column(1);
-  double* sz = b.pair.column(2);
+  double* col[9];
+  for (std::size_t k = 0; k < 9; ++k)
+    col[k] = b.pair.column(k);
   // Deinterleaving x0 y0 z0 x1 ... (three registers) into x, y and z.
   const __m512i gx1 = _mm512_setr_epi64(0, 3, 6, 9, 12, 15, 0, 0);
   const __m512i gx2 = _mm512_setr_epi64(0, 1, 2, 3, 4, 5, 10, 13);
@@ -111,6 +123,7 @@ std::size_t list_touching_pairs_avx512(const Particles& p, PairList& pl, std::ui
   const __m512i gz1 = _mm512_setr_epi64(2, 5, 8, 11, 14, 0, 0, 0);
   const __m512i gz2 = _mm512_setr_epi64(0, 1, 2, 3, 4, 9, 12, 15);
   const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  const __m256i zero_slots = _mm256_set1_epi32(int(zero_slot));
   const __m512d zero = _mm512_setzero_pd();
   std::size_t nc = 0;
   for (std::uint32_t e = e0; e < e1; e += 8) {
@@ -126,12 +139,14 @@ std::size_t list_touching_pairs_avx512(const Particles& p, PairList& pl, std::ui
     const __m512d dx = _mm512_sub_pd(gather(i3, x), gather(j3, x));
     const __m512d dy = _mm512_sub_pd(gather(i3, x + 1), gather(j3, x + 1));
     const __m512d dz = _mm512_sub_pd(gather(i3, x + 2), gather(j3, x + 2));
-    const __m512d rs = _mm512_add_pd(gather(iv, r), gather(jv, r));
+    const __m512d ri = gather(iv, r), rj = gather(jv, r);
+    const __m512d rs = _mm512_add_pd(ri, rj);
     const __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)),
                                      _mm512_mul_pd(dz, dz));
     const __mmask8 t = _mm512_mask_cmp_pd_mask(m, d2, _mm512_mul_pd(rs, rs), _CMP_LT_OQ);
-    // Springs of the eight entries (24 doubles), then cleared.
+    // Springs of the eight entries (24 doubles); those not touching cleared.
     const std::uint32_t m3 = _pdep_u32(m, 0x249249u) * 7u;
+    const std::uint32_t off3 = _pdep_u32(__mmask8(m & ~t), 0x249249u) * 7u;
     double* sp = spring + 3 * std::size_t(e);
     const __m512d a = _mm512_maskz_loadu_pd(__mmask8(m3), sp);
     const __m512d bb = _mm512_maskz_loadu_pd(__mmask8(m3 >> 8), sp + 8);
@@ -139,18 +154,19 @@ std::size_t list_touching_pairs_avx512(const Particles& p, PairList& pl, std::ui
     const __m512d vx = _mm512_permutex2var_pd(_mm512_permutex2var_pd(a, gx1, bb), gx2, c);
     const __m512d vy = _mm512_permutex2var_pd(_mm512_permutex2var_pd(a, gy1, bb), gy2, c);
     const __m512d vz = _mm512_permutex2var_pd(_mm512_permutex2var_pd(a, gz1, bb), gz2, c);
-    for (int k = 0; k < 3; ++k) {
-      const __mmask8 mk = __mmask8(m3 >> (8 * k));
-      _mm512_mask_storeu_pd(sp + 8 * k, mk, zero);
-      _mm512_mask_storeu_pd(rf + 3 * std::size_t(e) + 8 * k, mk, zero);
-      _mm512_mask_storeu_pd(rt + 3 * std::size_t(e) + 8 * k, mk, zero);
-    }
+    if (off3)
+      for (int k = 0; k < 3; ++k)
+        _mm512_mask_storeu_pd(sp + 8 * k, __mmask8(off3 >> (8 * k)), zero);
+    // Slots: e0 + nc, e0 + nc + 1, ... for the touching entries in order.
+    const __m256i slots = _mm256_mask_expand_epi32(
+        zero_slots, t, _mm256_add_epi32(_mm256_set1_epi32(int(e0 + nc)), lane));
+    _mm256_mask_storeu_epi32(slot + e, m, slots);
     _mm256_mask_compressstoreu_epi32(bi + nc, t, iv);
     _mm256_mask_compressstoreu_epi32(bj + nc, t, jv);
     _mm256_mask_compressstoreu_epi32(be + nc, t, _mm256_add_epi32(_mm256_set1_epi32(int(e)), lane));
-    _mm512_mask_compressstoreu_pd(sx + nc, t, vx);
-    _mm512_mask_compressstoreu_pd(sy + nc, t, vy);
-    _mm512_mask_compressstoreu_pd(sz + nc, t, vz);
+    const __m512d g[9] = {dx, dy, dz, d2, ri, rj, vx, vy, vz};
+    for (std::size_t k = 0; k < 9; ++k)
+      _mm512_mask_compressstoreu_pd(col[k] + nc, t, g[k]);
     nc += std::size_t(__builtin_popcount(t));
   }
   return nc;
@@ -158,49 +174,46 @@ std::size_t list_touching_pairs_avx512(const Particles& p, PairList& pl, std::ui
 #endif
 
 [[gnu::noinline]] std::size_t list_touching_pairs(const Particles& p, PairList& pl,
-                                                  std::uint32_t i0, std::uint32_t i1, Block& b) {
+                                                  std::uint32_t i0, std::uint32_t i1, Block& b,
+                                                  std::uint32_t* slot, std::uint32_t zero_slot) {
   b.reserve_pairs(pl.row_start[i1] - pl.row_start[i0] + 8);
 #if defined(__AVX512F__) && defined(__AVX512VL__) && defined(__BMI2__)
-  return list_touching_pairs_avx512(p, pl, i0, i1, b);
+  return list_touching_pairs_avx512(p, pl, i0, i1, b, slot, zero_slot);
 #else
-  return list_touching_pairs_scalar(p, pl, i0, i1, b);
+  return list_touching_pairs_scalar(p, pl, i0, i1, b, slot, zero_slot);
 #endif
 }
 
 /// The contact law over the nc touching pairs listed in b. One loop without
 /// calls, whose stores do not alias its loads: the compiler vectorises it,
 /// the law's branches becoming selects (the same values as the scalar code:
-/// IEEE operations, no contraction, no reassociation).
+/// IEEE operations, no contraction, no reassociation). The reactions go to
+/// the pairs' slots, rf and rt (structures of arrays, from the block's first
+/// slot).
 template <class Law>
 [[gnu::noinline]] void pair_kernel(const Law& law, std::size_t nc, double dt,
-                                   const double* __restrict x, const double* __restrict v,
-                                   const double* __restrict w, const double* __restrict r,
+                                   const double* __restrict v, const double* __restrict w,
                                    const double* __restrict m, const std::uint32_t* __restrict bi,
                                    const std::uint32_t* __restrict bj, double* __restrict out,
-                                   std::size_t stride) {
-  const double* __restrict sx = out;
-  const double* __restrict sy = out + stride;
-  const double* __restrict sz = out + 2 * stride;
-  double* __restrict fx = out + 3 * stride;
-  double* __restrict fy = out + 4 * stride;
-  double* __restrict fz = out + 5 * stride;
-  double* __restrict ax = out + 6 * stride;
-  double* __restrict ay = out + 7 * stride;
-  double* __restrict az = out + 8 * stride;
-  double* __restrict tx = out + 9 * stride;
-  double* __restrict ty = out + 10 * stride;
-  double* __restrict tz = out + 11 * stride;
-  double* __restrict ox = out + 12 * stride;
-  double* __restrict oy = out + 13 * stride;
-  double* __restrict oz = out + 14 * stride;
-  double* __restrict ratio = out + 15 * stride;
+                                   std::size_t stride, double* __restrict rf, double* __restrict rt,
+                                   std::size_t rstride) {
+  const auto col = [&](std::size_t k) { return out + k * stride; };
+  const double* __restrict dx = col(0), * __restrict dy = col(1), * __restrict dz = col(2);
+  const double* __restrict dd = col(3), * __restrict rri = col(4), * __restrict rrj = col(5);
+  const double* __restrict sx = col(6), * __restrict sy = col(7), * __restrict sz = col(8);
+  double* __restrict fx = col(9), * __restrict fy = col(10), * __restrict fz = col(11);
+  double* __restrict ax = col(12), * __restrict ay = col(13), * __restrict az = col(14);
+  double* __restrict ox = col(15), * __restrict oy = col(16), * __restrict oz = col(17);
+  double* __restrict ratio = col(18);
+  double* __restrict rfx = rf, * __restrict rfy = rf + rstride, * __restrict rfz = rf + 2 * rstride;
+  double* __restrict rtx = rt, * __restrict rty = rt + rstride, * __restrict rtz = rt + 2 * rstride;
 #pragma GCC ivdep
   for (std::size_t c = 0; c < nc; ++c) {
     const std::size_t i = bi[c], j = bj[c];
-    const Vec3 d{x[3 * i] - x[3 * j], x[3 * i + 1] - x[3 * j + 1], x[3 * i + 2] - x[3 * j + 2]};
-    const double ri = r[i], rj = r[j], mi = m[i], mj = m[j];
+    const Vec3 d{dx[c], dy[c], dz[c]};
+    const double ri = rri[c], rj = rrj[c], mi = m[i], mj = m[j];
     const double rs = ri + rj;
-    const double dist = std::sqrt(norm2(d));
+    const double dist = std::sqrt(dd[c]);
     const Vec3 nrm = dist > 0.0 ? d * (1.0 / dist) : Vec3{0.0, 1.0, 0.0};
     const double h = rs - dist;
     const double arm_i = ri - 0.5 * h, arm_j = rj - 0.5 * h;
@@ -222,10 +235,12 @@ template <class Law>
     // Torques d x F: both arms are along n, so both are multiples of n x F.
     const Vec3 nxf = cross(nrm, cf.force);
     const Vec3 ti = arm_i * nxf, tj = -arm_j * nxf;
+    const Vec3 fj = -cf.force;
     fx[c] = cf.force.x, fy[c] = cf.force.y, fz[c] = cf.force.z;
     ax[c] = ti.x, ay[c] = ti.y, az[c] = ti.z;
-    tx[c] = tj.x, ty[c] = tj.y, tz[c] = tj.z;
     ox[c] = sp.x, oy[c] = sp.y, oz[c] = sp.z;
+    rfx[c] = fj.x, rfy[c] = fj.y, rfz[c] = fj.z;
+    rtx[c] = tj.x, rty[c] = tj.y, rtz[c] = tj.z;
     ratio[c] = h / std::min(ri, rj);
   }
 }
@@ -306,9 +321,15 @@ ForceStats compute(const Law& law, Particles& p, NeighborSearch& nb, const WallS
   const std::uint32_t blocks = (n + kRowsPerBlock - 1) / kRowsPerBlock;
   PairList& pl = nb.pairs;
   WallList& wl = nb.walls;
+  const std::uint32_t entries = pl.row_start[n];
   std::uint64_t pair_contacts = 0, wall_contacts = 0;
   double max_rel = 0.0;
   ws.ensure_threads(omp_get_max_threads());
+  ws.reserve_entries(entries);
+  ForceWorkspace::Columns& rc = ws.reaction;
+  for (std::size_t k = 0; k < 6; ++k)
+    rc.column(k)[entries] = 0.0;  // the zero slot
+  std::uint32_t* slot = ws.slot.data();
 
 #pragma omp parallel reduction(+ : pair_contacts, wall_contacts) reduction(max : max_rel)
   {
@@ -316,10 +337,11 @@ ForceStats compute(const Law& law, Particles& p, NeighborSearch& nb, const WallS
 #pragma omp for schedule(static)
     for (std::uint32_t blk = 0; blk < blocks; ++blk) {
       const std::uint32_t i0 = blk * kRowsPerBlock, i1 = std::min(n, i0 + kRowsPerBlock);
-      const std::size_t nc = list_touching_pairs(p, pl, i0, i1, b);
-      pair_kernel(law, nc, dt, components(p.x), components(p.v), components(p.w), p.radius.data(),
-                  p.mass.data(), b.pair_i.data(), b.pair_j.data(), b.pair.data.data(),
-                  b.pair.capacity);
+      const std::uint32_t e0 = pl.row_start[i0];
+      const std::size_t nc = list_touching_pairs(p, pl, i0, i1, b, slot, entries);
+      pair_kernel(law, nc, dt, components(p.v), components(p.w), p.mass.data(), b.pair_i.data(),
+                  b.pair_j.data(), b.pair.data.data(), b.pair.capacity, rc.column(0) + e0,
+                  rc.column(3) + e0, rc.capacity);
       const std::size_t nw = list_wall_contacts(p, wl, walls, i0, i1, b, max_rel);
       wall_kernel(law, nw, dt, components(p.v), components(p.w), p.radius.data(), p.mass.data(),
                   b.wall_i.data(), b.wall.data.data(), b.wall.capacity);
@@ -333,14 +355,10 @@ ForceStats compute(const Law& law, Particles& p, NeighborSearch& nb, const WallS
       for (std::uint32_t i = i0; i < i1; ++i) {
         Vec3 fi{}, ti{};
         for (; c < nc && b.pair_i[c] == i; ++c) {
-          const std::uint32_t e = b.pair_entry[c];
-          const Vec3 f{pc(3)[c], pc(4)[c], pc(5)[c]};
-          fi += f;
-          ti -= Vec3{pc(6)[c], pc(7)[c], pc(8)[c]};
-          pl.reaction_force[e] = -f;
-          pl.reaction_torque[e] = Vec3{pc(9)[c], pc(10)[c], pc(11)[c]};
-          pl.spring[e] = Vec3{pc(12)[c], pc(13)[c], pc(14)[c]};
-          max_rel = std::max(max_rel, pc(15)[c]);
+          fi += Vec3{pc(9)[c], pc(10)[c], pc(11)[c]};
+          ti -= Vec3{pc(12)[c], pc(13)[c], pc(14)[c]};
+          pl.spring[b.pair_entry[c]] = Vec3{pc(15)[c], pc(16)[c], pc(17)[c]};
+          max_rel = std::max(max_rel, pc(18)[c]);
         }
         for (; q < nw && b.wall_i[q] == i; ++q) {
           fi += Vec3{wc(10)[q], wc(11)[q], wc(12)[q]};
@@ -352,16 +370,19 @@ ForceStats compute(const Law& law, Particles& p, NeighborSearch& nb, const WallS
       }
     }
 
-    // Gather the reactions in the fixed order of the transposed list.
+    // Gather the reactions in the fixed order of the transposed list (the
+    // entries that do not touch add the zero slot).
+    const double *rfx = rc.column(0), *rfy = rc.column(1), *rfz = rc.column(2);
+    const double *rtx = rc.column(3), *rty = rc.column(4), *rtz = rc.column(5);
 #pragma omp for schedule(static)
     for (std::uint32_t blk = 0; blk < blocks; ++blk) {
       const std::uint32_t j0 = blk * kRowsPerBlock, j1 = std::min(n, j0 + kRowsPerBlock);
       for (std::uint32_t j = j0; j < j1; ++j) {
         Vec3 f = p.force[j], t = p.torque[j];
         for (std::uint32_t c = pl.col_start[j]; c < pl.col_start[j + 1]; ++c) {
-          const std::uint32_t e = pl.col_entry[c];
-          f += pl.reaction_force[e];
-          t += pl.reaction_torque[e];
+          const std::uint32_t k = slot[pl.col_entry[c]];
+          f += Vec3{rfx[k], rfy[k], rfz[k]};
+          t += Vec3{rtx[k], rty[k], rtz[k]};
         }
         p.force[j] = f + p.mass[j] * gravity;
         p.torque[j] = t;

@@ -95,10 +95,11 @@ class ForceWorkspace {
   /// contacts, listed in order, with what the contact law returned for each.
   struct Block {
     std::vector<std::uint32_t> pair_i, pair_j, pair_entry;
-    /// Per touching pair: spring in (3), then force on i (3), arm_i n x F
-    /// (3), torque on j (3), spring out (3), overlap / smaller radius (1).
+    /// Per touching pair: x_i - x_j (3), its square norm, r_i, r_j, spring
+    /// in (3), then force on i (3), arm_i n x F (3), spring out (3), overlap
+    /// / smaller radius (1).
     Columns pair;
-    static constexpr std::size_t kPairColumns = 16;
+    static constexpr std::size_t kPairColumns = 19;
     std::vector<std::uint32_t> wall_i, wall_entry;
     /// Per wall contact: normal (3), overlap (1), wall velocity (3), spring
     /// in (3), then force (3), arm n x F (3), spring out (3).
@@ -110,6 +111,14 @@ class ForceWorkspace {
   /// Buffers of thread t (grown when more threads run).
   Block& block(int t) { return blocks_[std::size_t(t)]; }
   void ensure_threads(int n);
+
+  /// The reactions on the second particle of the touching pairs, force (3)
+  /// and torque (3), one slot per pair: the pairs of the block of rows that
+  /// starts at entry e0 take slots e0, e0 + 1, ...; slot `entries` stays
+  /// zero. slot[e] is the slot of entry e, the zero one if it does not touch.
+  Columns reaction;
+  std::vector<std::uint32_t> slot;
+  void reserve_entries(std::size_t entries);
 
  private:
   std::vector<Block> blocks_;
@@ -131,8 +140,9 @@ struct ForcesDone {
 ///
 /// Deterministic whatever the thread count: each pair is evaluated once (half
 /// list) by the thread owning its first particle, which adds the force to its
-/// own particle and stores the reaction on the entry; a second pass gathers
-/// the reactions of each particle in the fixed order of the transposed list.
+/// own particle and stores the reaction in the pair's slot; a second pass
+/// gathers the reactions of each particle in the fixed order of the
+/// transposed list.
 /// The force on i is summed in the same order for any number of threads: its
 /// own row (ascending j), its walls (ascending element), the reactions
 /// (ascending entry), gravity.

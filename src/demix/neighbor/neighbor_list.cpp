@@ -206,19 +206,15 @@ void NeighborSearch::rebuild(Particles& p, const WallSet& wall_set) {
       std::partial_sum(walls.row_start.begin(), walls.row_start.end(), walls.row_start.begin());
       pairs.partner.resize(pairs.row_start[n]);
       pairs.spring.resize(pairs.row_start[n]);
-      pairs.reaction_force.resize(pairs.row_start[n]);
-      pairs.reaction_torque.resize(pairs.row_start[n]);
       walls.element.resize(walls.row_start[n]);
       walls.spring.resize(walls.row_start[n]);
     }
     std::copy(mine.begin(), mine.end(), pairs.partner.begin() + pairs.row_start[b]);
     for (std::uint32_t i = b; i < e; ++i) {
-      for (std::uint32_t k = pairs.row_start[i]; k < pairs.row_start[i + 1]; ++k) {
+      for (std::uint32_t k = pairs.row_start[i]; k < pairs.row_start[i + 1]; ++k)
         pairs.spring[k] = carry ? old_pair_spring(old_.pair_row, old_.partner, old_.pair_spring,
                                                   order_[i], order_[pairs.partner[k]])
                                 : Vec3{};
-        pairs.reaction_force[k] = pairs.reaction_torque[k] = Vec3{};
-      }
       std::uint32_t k = walls.row_start[i];
       for (std::uint32_t el = 0; el < wall_set.size(); ++el) {
         if (wall_set.closest(el, p.x[i]).distance >= p.radius[i] + skin_) continue;

@@ -26,8 +26,6 @@ struct PairList {
       row_start;  ///< n + 1 offsets; entries of i are [row_start[i], row_start[i+1])
   std::vector<std::uint32_t> partner;  ///< j of each entry, ascending within a row
   std::vector<Vec3> spring;            ///< tangential spring, m; zero when not touching
-  /// Scratch of the force pass: force and torque on the partner j.
-  std::vector<Vec3> reaction_force, reaction_torque;
   /// Transpose: entries where particle j is the partner are
   /// col_entry[col_start[j] .. col_start[j+1]), ascending.
   std::vector<std::uint32_t> col_start, col_entry;
