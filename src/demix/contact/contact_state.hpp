@@ -21,7 +21,7 @@ struct ContactState {
 
 struct ContactForce {
   Vec3 force;            ///< force on i, N (on j it is -force)
-  double normal = 0;     ///< magnitude of the normal force, N (>= 0: no tension)
+  double normal = 0;     ///< normal force along n, N (>= 0 except for hooke, which may pull)
   bool sliding = false;  ///< the Coulomb limit was reached
 };
 

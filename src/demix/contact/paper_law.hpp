@@ -14,6 +14,7 @@
 #include <cmath>
 
 #include "demix/contact/contact_state.hpp"
+#include "demix/contact/coulomb.hpp"
 
 namespace demix::contact {
 
@@ -47,19 +48,11 @@ inline ContactForce paper_force(const PaperParams& p, const ContactState& s, Vec
   spring = rotate_into_tangent_plane(spring, s.n) + vt * s.dt;
   const double k_spring = p.k_t * std::sqrt(s.r_eff * s.overlap);   // N/m
   const Vec3 trial = s.m_eff * p.gamma_t * vt + k_spring * spring;  // N
-  const double trial_len = norm(trial);
   const double limit = p.mu * fn;
 
   ContactForce out;
   out.normal = fn;
-  Vec3 ft = -trial;
-  if (trial_len > limit) {
-    out.sliding = true;
-    ft = trial_len > 0.0 ? trial * (-limit / trial_len) : Vec3{};
-    // Slip: the spring alone may not exceed the limit.
-    const double spring_force = k_spring * norm(spring);
-    if (spring_force > limit) spring *= limit / spring_force;
-  }
+  const Vec3 ft = coulomb_cap(trial, k_spring, limit, spring, out.sliding);
   out.force = fn * s.n + ft;
   return out;
 }

@@ -1,0 +1,74 @@
+// The Hertz-Mindlin law, the model named "hertz_mindlin". See
+// docs/contact-laws.md for the equations, parameters and their calibration.
+//
+// With a = sqrt(R* h) the radius of the contact area (m), for overlap h,
+// effective radius R* and effective mass m* of the contact:
+//
+//   S_n = 2 E* a                   normal contact stiffness dF_n/dh, N/m
+//   F_n = (2/3) S_n h - c_n v_n    = (4/3) E* sqrt(R*) h^{3/2} - c_n v_n  (clamped at >= 0)
+//   c_n = 2 zeta_n sqrt(m* S_n)    viscous damping, kg/s
+//   k_t = 8 G* a                   Mindlin's no-slip tangential stiffness, N/m
+//   F_t = -t min( mu |F_n| , | kappa c_n v_t + k_t xi | )
+//
+// E*, G* are the effective moduli of the contact (against a rigid wall
+// E* = E/(1-nu^2), G* = G/(2-nu); between two spheres of one material half of
+// that). The damping coefficient grows as h^{1/4}, so that the restitution
+// depends on zeta_n alone, not on the impact velocity, the size or the
+// material (Tsuji et al. 1992); hertz_calibration.hpp maps e <-> zeta_n for
+// this law as implemented (with its clamp at zero force). xi is the
+// tangential spring (integrated slip, kept in the tangent plane, shortened
+// while sliding), exactly as in the paper law; kappa = c_t / c_n (default 2/7,
+// so that the slip of a sphere is damped at the rate of its overlap).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+
+#include "demix/contact/contact_state.hpp"
+#include "demix/contact/coulomb.hpp"
+
+namespace demix::contact {
+
+struct HertzMindlinParams {
+  double e_star = 0;     ///< Pa, effective Young's modulus of the contact
+  double g_star = 0;     ///< Pa, effective shear modulus of the contact
+  double damping_n = 0;  ///< zeta_n (dimensionless): c_n = 2 zeta_n sqrt(m* S_n)
+  double damping_t = 0;  ///< kappa = c_t / c_n (dimensionless)
+  double mu = 0;         ///< Coulomb friction coefficient
+};
+
+/// Effective moduli for two spheres of one material (`wall` = false) or a
+/// sphere on a rigid wall (`wall` = true), from E (Pa) and Poisson's ratio nu.
+inline HertzMindlinParams hertz_moduli(double youngs_modulus, double poisson_ratio, bool wall) {
+  const double shear_modulus = youngs_modulus / (2.0 * (1.0 + poisson_ratio));
+  const double share = wall ? 1.0 : 0.5;  // 1/E* = (1-nu^2)/E per body; a rigid body adds 0
+  HertzMindlinParams p;
+  p.e_star = share * youngs_modulus / (1.0 - poisson_ratio * poisson_ratio);
+  p.g_star = share * shear_modulus / (2.0 - poisson_ratio);
+  return p;
+}
+
+/// Evaluates the law for one contact in state s (overlap > 0) and advances its
+/// tangential spring by one time step. Returns the force on i.
+inline ContactForce hertz_mindlin_force(const HertzMindlinParams& p, const ContactState& s,
+                                        Vec3& spring) {
+  const double vn = dot(s.v_rel, s.n);
+  const Vec3 vt = s.v_rel - vn * s.n;
+
+  const double a = std::sqrt(s.r_eff * s.overlap);                          // m
+  const double s_n = 2.0 * p.e_star * a;                                    // N/m
+  const double c_n = 2.0 * p.damping_n * std::sqrt(s.m_eff * s_n);          // kg/s
+  const double fn = std::max(0.0, 2.0 / 3.0 * s_n * s.overlap - c_n * vn);  // N
+
+  spring = rotate_into_tangent_plane(spring, s.n) + vt * s.dt;
+  const double k_t = 8.0 * p.g_star * a;                       // N/m
+  const Vec3 trial = (p.damping_t * c_n) * vt + k_t * spring;  // N
+
+  ContactForce out;
+  out.normal = fn;
+  const Vec3 ft = coulomb_cap(trial, k_t, p.mu * fn, spring, out.sliding);
+  out.force = fn * s.n + ft;
+  return out;
+}
+
+}  // namespace demix::contact

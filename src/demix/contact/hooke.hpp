@@ -1,0 +1,86 @@
+// The linear spring-dashpot law of LAMMPS's pair style gran/hooke/history
+// (and fix wall/gran hooke/history), the model named "hooke": the same
+// arithmetic, so that a run can be compared one to one with LAMMPS and
+// LIGGGHTS (hooke/stiffness, absolute_damping off). See docs/contact-laws.md.
+//
+//   F_n = k_n h - m* gamma_n v_n           (not clamped: LAMMPS lets it pull)
+//   F_t = -(k_t xi + m* gamma_t v_t)       capped at mu |F_n|
+//
+// The spring xi integrates the slip v_t dt and is projected onto the current
+// tangent plane (without restoring its length, as LAMMPS does). While sliding
+// it is reset so that spring and damping together give the capped force:
+//   xi <- (mu |F_n| / |F_t|) (xi + m* gamma_t v_t / k_t) - m* gamma_t v_t / k_t.
+//
+// One difference remains, in the engine, not here: demix takes lever arms
+// and contact-point velocities at r - h/2 (the middle of the overlap), LAMMPS
+// at the full radius r; torques differ by a relative h/(2r).
+#pragma once
+
+#include <cmath>
+#include <numbers>
+
+#include "demix/contact/contact_state.hpp"
+#include "demix/contact/paper_calibration.hpp"
+
+namespace demix::contact {
+
+struct HookeParams {
+  double k_n = 0;      ///< N/m, normal spring
+  double k_t = 0;      ///< N/m, tangential spring (LAMMPS's NULL: 2/7 k_n)
+  double gamma_n = 0;  ///< 1/s, normal damping per unit effective mass
+  double gamma_t = 0;  ///< 1/s, tangential damping (LAMMPS's NULL: gamma_n / 2)
+  double mu = 0;       ///< Coulomb friction coefficient
+};
+
+/// Evaluates the law for one contact in state s (overlap > 0) and advances its
+/// tangential spring by one time step. Returns the force on i; out.normal is
+/// the signed normal force (negative when the damping pulls, near the end of
+/// a damped contact).
+inline ContactForce hooke_force(const HookeParams& p, const ContactState& s, Vec3& spring) {
+  const double vn = dot(s.v_rel, s.n);
+  const Vec3 vt = s.v_rel - vn * s.n;
+
+  const double fn = p.k_n * s.overlap - s.m_eff * p.gamma_n * vn;
+
+  // Shear history: add the slip, then project onto the tangent plane.
+  spring += vt * s.dt;
+  const double spring_len = norm(spring);
+  spring -= dot(spring, s.n) * s.n;
+
+  const Vec3 damp = s.m_eff * p.gamma_t * vt;  // N
+  Vec3 ft = -(p.k_t * spring + damp);
+  const double fs = norm(ft);
+  const double limit = p.mu * std::abs(fn);
+
+  ContactForce out;
+  out.normal = fn;
+  if (fs > limit) {
+    out.sliding = true;
+    if (spring_len != 0.0 && p.k_t > 0.0) {
+      const Vec3 d = damp * (1.0 / p.k_t);  // m
+      spring = (limit / fs) * (spring + d) - d;
+      ft *= limit / fs;
+    } else if (spring_len != 0.0) {  // k_t = 0: no spring to reset
+      ft *= limit / fs;
+    } else {
+      ft = Vec3{};
+    }
+  }
+  out.force = fn * s.n + ft;
+  return out;
+}
+
+/// Head-on collision of the hooke law for effective mass m* (kg): the force
+/// may pull, so the contact lasts until the overlap is zero again,
+///   t_c = pi / w,  e = exp(-gamma_n t_c / 2),  w = sqrt(k_n / m* - gamma_n^2 / 4),
+/// LAMMPS's closed form (../shared/peers/contact.txt). An overdamped contact
+/// never ends: contact_time is infinite and restitution 0.
+inline CollisionOutcome hooke_collision(double k_n, double m_eff, double gamma_n) {
+  const double beta = 0.5 * gamma_n;
+  const double w2 = k_n / m_eff - beta * beta;
+  if (!(w2 > 0.0)) return {INFINITY, 0.0};
+  const double t_c = std::numbers::pi / std::sqrt(w2);
+  return {t_c, std::exp(-beta * t_c)};
+}
+
+}  // namespace demix::contact
