@@ -26,11 +26,15 @@ int validate(const std::string& file, const std::vector<std::string>& sets) {
   fmt::print("scenario      {}\n", file);
   fmt::print("particles     {} (radius {:.4g} .. {:.4g} m){}\n", p.size(), d.radius_min, d.radius_max,
              sc.particles.file.empty() ? ", placed at random" : fmt::format(", from {}", sc.particles.file));
-  fmt::print("contact law   {}: k_n = {:.6g} Pa, k_t = {:.6g} Pa, gamma_n = {:.6g} 1/s, gamma_t = {:.6g} 1/s\n",
-             sc.contact.model, d.k_n, d.k_t, d.gamma_n, d.gamma_t);
+  std::string law;
+  for (const LawValue& v : d.law_values)
+    law += fmt::format("{}{} = {:.6g}{}{}", law.empty() ? "" : ", ", v.name, v.value, v.unit.empty() ? "" : " ",
+                       v.unit);
+  fmt::print("contact law   {}: {}\n", sc.contact.model, law);
   fmt::print("restitution   e = {:.6g} for a pair of radius {:.4g} m\n", d.restitution, d.reference_radius);
   fmt::print("contact time  t_c = {:.6g} s (shortest)\n", d.contact_time);
-  fmt::print("time step     dt = {:.6g} s = t_c / {:.4g}{}\n", d.dt, d.contact_time / d.dt,
+  if (d.time_scale_name != "t_c") fmt::print("time scale    {} = {:.6g} s, {}\n", d.time_scale_name, d.time_scale, d.time_scale_what);
+  fmt::print("time step     dt = {:.6g} s = {} / {:.4g}{}\n", d.dt, d.time_scale_name, d.time_scale / d.dt,
              sc.simulation.dt ? "" : " (auto)");
   fmt::print("damping       fastest rate {:.6g} 1/s: rate x dt = {:.3g} (stable up to {:g})\n", d.damping_rate,
              d.damping_rate * d.dt, d.damping_limit);

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "demix/contact/laws.hpp"
 #include "demix/core/vec3.hpp"
 #include "demix/geometry/walls.hpp"
 #include "demix/integrate/integrators.hpp"
@@ -45,8 +46,18 @@ struct Scenario {
     std::optional<double> gamma_t;      ///< 1/s; default gamma_n
   } material;
 
+  /// The contact law and the keys only it takes (docs/contact-laws.md). The
+  /// reader refuses a key that does not belong to the chosen model.
   struct Contact {
-    std::string model = "paper";
+    std::string model = "paper";  ///< "paper", "hertz_mindlin" or "hooke"
+    // hertz_mindlin
+    std::optional<double> impact_velocity;  ///< m/s: dt from t_c at this speed, else from t_R
+    double tangential_damping = 2.0 / 7.0;  ///< c_t / c_n
+    // hooke (LAMMPS gran/hooke/history)
+    double k_n = 0;      ///< N/m, required
+    double k_t = 0;      ///< N/m; default 2/7 k_n (LAMMPS's NULL)
+    double gamma_n = 0;  ///< 1/s, required
+    double gamma_t = 0;  ///< 1/s; default gamma_n / 2 (LAMMPS's NULL)
   } contact;
 
   struct Neighbor {
@@ -83,6 +94,7 @@ struct Scenario {
     std::string dir = "out/run";    ///< resolved path
     double sample_interval = 0.05;  ///< s
     std::vector<double> snapshots;  ///< times (s) of particles_t<time>.csv
+    double vtk_interval = 0.0;      ///< s between ParaView files (vtk/, paraview.pvd); 0 = none
   } output;
 };
 
@@ -94,14 +106,39 @@ struct Scenario {
 inline constexpr double kGearDampingLimit = 0.04;
 inline constexpr double kVerletDampingLimit = 0.5;
 
+/// One derived parameter of the contact law, for validate and summary.json.
+struct LawValue {
+  std::string name;  ///< e.g. "k_n"
+  double value = 0;
+  std::string unit;  ///< e.g. "N/m"; "" if dimensionless
+};
+
 /// Values derived from a scenario: what the run will actually use.
 struct Derived {
-  double k_n = 0, k_t = 0;          ///< law stiffness (paper: Pa)
-  double gamma_n = 0, gamma_t = 0;  ///< 1/s
-  double restitution = 0;           ///< e of the reference pair
-  double reference_radius = 0;      ///< radius of the reference (mean-sized) pair, m
-  double contact_time = 0;          ///< shortest contact duration t_c, s
-  double damping_rate = 0;   ///< fastest damping rate of a contact, max(gamma_n, 3.5 gamma_t), 1/s
+  contact::ContactLaw law;  ///< the law with its derived parameters (make_law returns it)
+  std::vector<LawValue> law_values;  ///< the law's parameters, named, with units
+  // The law's main coefficients, by model:
+  //   paper:         k_n, k_t in Pa; gamma_n, gamma_t in 1/s
+  //   hooke:         k_n, k_t in N/m; gamma_n, gamma_t in 1/s
+  //   hertz_mindlin: k_n = E*, k_t = G* of a pair, in Pa; gamma_n = zeta_n and
+  //                  gamma_t = kappa zeta_n, dimensionless damping ratios
+  double k_n = 0, k_t = 0;
+  double gamma_n = 0, gamma_t = 0;
+  double restitution = 0;       ///< e of the reference pair
+  double reference_radius = 0;  ///< radius of the reference (mean-sized) pair, m
+  double contact_time = 0;      ///< shortest contact duration t_c, s (hertz: at the reference speed)
+  /// The time the step must resolve (t_c, or the Rayleigh time t_R for
+  /// hertz_mindlin without contact.impact_velocity), s; "auto" takes
+  /// time_scale / auto_steps, and a dt above time_scale / min_steps is refused.
+  double time_scale = 0;
+  double auto_steps = 20, min_steps = 10;
+  std::string time_scale_name = "t_c";  ///< as printed: "t_c" or "t_R"
+  std::string time_scale_what;          ///< e.g. "the shortest contact, of two 0.005 m spheres"
+  double impact_velocity = 0;  ///< hertz: the normal speed of the reference collision, m/s
+  /// Fastest damping rate of a contact, 1/s: paper and hooke max(gamma_n,
+  /// 3.5 gamma_t); hertz_mindlin max(1, 3.5 kappa) c_n / m* at the largest
+  /// overlap of the reference collision.
+  double damping_rate = 0;
   double damping_limit = 0;  ///< largest damping_rate x dt the integrator takes
   double dt = 0;             ///< s
   std::uint64_t steps = 0;   ///< production steps

@@ -43,7 +43,20 @@ Json scenario_json(const Scenario& sc) {
     s["gamma_n"] = m.gamma_n ? Json(*m.gamma_n) : Json();
     s["gamma_t"] = m.gamma_t ? Json(*m.gamma_t) : Json();
   }
-  j["contact"]["model"] = sc.contact.model;
+  {
+    Json& s = j["contact"];
+    const auto& c = sc.contact;
+    s["model"] = c.model;
+    if (c.model == "hertz_mindlin") {
+      s["impact_velocity"] = c.impact_velocity ? Json(*c.impact_velocity) : Json();
+      s["tangential_damping"] = c.tangential_damping;
+    } else if (c.model == "hooke") {
+      s["k_n"] = c.k_n;
+      s["k_t"] = c.k_t;
+      s["gamma_n"] = c.gamma_n;
+      s["gamma_t"] = c.gamma_t;
+    }
+  }
   j["neighbor"]["skin"] = sc.neighbor.skin;
   {
     Json& s = j["particles"];
@@ -109,6 +122,7 @@ Json scenario_json(const Scenario& sc) {
     s["dir"] = sc.output.dir;
     s["sample_interval"] = sc.output.sample_interval;
     s["snapshots"] = numbers(sc.output.snapshots);
+    s["vtk_interval"] = sc.output.vtk_interval;
   }
   return j;
 }
@@ -131,6 +145,13 @@ Json derived_json(const Derived& d) {
   j["radius_min"] = d.radius_min;
   j["radius_max"] = d.radius_max;
   j["memory_bytes_estimate"] = std::uint64_t(d.memory_bytes);
+  Json& law = j["law"];
+  law["model"] = contact::law_name(d.law);
+  for (const LawValue& v : d.law_values)
+    law[v.name] = v.value;
+  j["time_scale"] = d.time_scale;
+  j["time_scale_name"] = d.time_scale_name;
+  j["time_scale_auto_steps"] = d.auto_steps;
   return j;
 }
 

@@ -7,10 +7,10 @@
 #include <numbers>
 #include <unordered_map>
 
-#include "demix/contact/paper_calibration.hpp"
 #include "demix/core/error.hpp"
 #include "demix/core/rng.hpp"
 #include "demix/io/particle_csv.hpp"
+#include "demix/scenario/law_setup.hpp"
 
 namespace demix {
 
@@ -181,10 +181,6 @@ void check_particles(const Scenario& sc, const Particles& p) {
     }
 }
 
-double sphere_mass(double r, double density) {
-  return 4.0 / 3.0 * std::numbers::pi * r * r * r * density;
-}
-
 }  // namespace
 
 Particles make_particles(const Scenario& sc) {
@@ -209,39 +205,13 @@ Derived derive(const Scenario& sc, const Particles& p) {
       sum += r;
     d.reference_radius = sum / double(p.size());
   }
-  const double rho = sc.material.density;
-  const auto& m = sc.material;
-
-  // The paper law (the only one so far).
-  const contact::PaperParams stiff = contact::paper_stiffness(m.youngs_modulus, m.poisson_ratio);
-  d.k_n = stiff.k_n;
-  d.k_t = stiff.k_t;
-  // Equal pair of radius r: r_eff = r/2, m_eff = m/2; the same frequency as
-  // one sphere on a wall (r_eff = r, m_eff = m).
-  const auto pair_frequency = [&](double r) {
-    return contact::paper_frequency(d.k_n, 0.5 * r, 0.5 * sphere_mass(r, rho));
-  };
-  const double w_ref = pair_frequency(d.reference_radius);
-  d.gamma_n = m.gamma_n ? *m.gamma_n : contact::paper_gamma_for_restitution(w_ref, *m.restitution);
-  // Tangential damping: by default 2/7 of the normal one, so that the slip of
-  // a contact is damped at the same rate as its overlap. The slip of a sphere
-  // accelerates 7/2 times more than its centre (1/m + r^2/I = 3.5/m), so
-  // gamma_t = gamma_n would damp the slip 3.5 times faster, and Gear-6 is
-  // unstable there at dt = t_c/20 (docs/contact-laws.md, "Damping and the
-  // time step").
-  d.gamma_t = m.gamma_t ? *m.gamma_t : 2.0 / 7.0 * d.gamma_n;
-  d.restitution = contact::paper_collision(w_ref, d.gamma_n).restitution;
-  const double w_small_pair = pair_frequency(d.radius_min);
-  const double w_small_wall =
-      contact::paper_frequency(d.k_n, d.radius_min, sphere_mass(d.radius_min, rho));
-  d.contact_time = std::min(contact::paper_collision(w_small_pair, d.gamma_n).contact_time,
-                            contact::paper_collision(w_small_wall, d.gamma_n).contact_time);
+  // The contact law: its parameters, restitution, time scale and damping.
+  derive_law(sc, d);
 
   // Damping is a velocity-dependent force, integrated explicitly: the
   // largest damping rate of a contact times dt must stay inside the
   // integrator's stability region, with a margin for the several contacts of
   // a particle in a packed bed (measured: a bed at rest jitters above it).
-  d.damping_rate = std::max(d.gamma_n, 3.5 * d.gamma_t);
   const bool gear = sc.simulation.integrator == IntegratorKind::kGear6;
   d.damping_limit = gear ? kGearDampingLimit : kVerletDampingLimit;
   const double stable_dt = d.damping_rate > 0 ? d.damping_limit / d.damping_rate : INFINITY;
@@ -251,27 +221,27 @@ Derived derive(const Scenario& sc, const Particles& p) {
     if (d.dt > stable_dt && !sc.simulation.force_dt)
       throw InputError(fmt::format(
           "{}: simulation.dt: {:.4g} s is too large for the damping: the fastest damping rate of a "
-          "contact is "
-          "{:.4g} 1/s (max of gamma_n and 3.5 gamma_t), and {} is stable in a packed bed only for "
-          "rate x dt <= {:g}, i.e. dt <= {:.4g} s. Use dt = \"auto\", lower material.gamma_t, or "
-          "set "
-          "simulation.force_dt = true",
-          sc.file, d.dt, d.damping_rate, gear ? "gear6" : "verlet", d.damping_limit, stable_dt));
-    if (d.dt > d.contact_time / 10.0 && !sc.simulation.force_dt)
-      throw InputError(
-          fmt::format("{}: simulation.dt: {:.4g} s is above t_c/10 = {:.4g} s (t_c = {:.4g} s, the "
-                      "shortest contact, "
-                      "of two {:.4g} m spheres): a collision would take fewer than 10 steps and be "
-                      "resolved wrongly. "
-                      "Use dt = \"auto\" (t_c/20) or set simulation.force_dt = true",
-                      sc.file, d.dt, d.contact_time / 10.0, d.contact_time, d.radius_min));
+          "contact is {:.4g} 1/s (its normal damping, or 3.5 times its tangential one: "
+          "docs/contact-laws.md), and {} is stable in a packed bed only for rate x dt <= {:g}, "
+          "i.e. dt <= {:.4g} s. Use dt = \"auto\", {}, or set simulation.force_dt = true",
+          sc.file, d.dt, d.damping_rate, gear ? "gear6" : "verlet", d.damping_limit, stable_dt,
+          damping_remedy(sc)));
+    const double coarsest = d.time_scale / d.min_steps;
+    if (d.dt > coarsest && !sc.simulation.force_dt)
+      throw InputError(fmt::format(
+          "{}: simulation.dt: {:.4g} s is above {}/{:g} = {:.4g} s ({} = {:.4g} s, {}): a "
+          "collision would take too few steps and be resolved wrongly. Use dt = \"auto\" "
+          "({}/{:g}) or set simulation.force_dt = true",
+          sc.file, d.dt, d.time_scale_name, d.min_steps, coarsest, d.time_scale_name,
+          d.time_scale, d.time_scale_what, d.time_scale_name, d.auto_steps));
   } else {
-    // t_c / 20, rounded down so that the sample interval is a whole number of
-    // steps: samples then fall on multiples of the interval (the bar's period
-    // of 20 s is exactly 400 samples of 0.05 s).
-    // Smaller if the damping needs it.
+    // time_scale / auto_steps (t_c / 20), rounded down so that the sample
+    // interval is a whole number of steps: samples then fall on multiples of
+    // the interval (the bar's period of 20 s is exactly 400 samples of
+    // 0.05 s). Smaller if the damping needs it.
     const double interval = sc.output.sample_interval;
-    d.dt = interval / std::ceil(interval / std::min(d.contact_time / 20.0, stable_dt) - 1e-9);
+    d.dt = interval /
+           std::ceil(interval / std::min(d.time_scale / d.auto_steps, stable_dt) - 1e-9);
   }
   d.sample_every =
       std::max<std::uint64_t>(1, std::uint64_t(std::llround(sc.output.sample_interval / d.dt)));
@@ -286,14 +256,8 @@ Derived derive(const Scenario& sc, const Particles& p) {
   return d;
 }
 
-contact::ContactLaw make_law(const Scenario& sc, const Derived& d) {
-  contact::PaperLaw law;
-  law.params.k_n = d.k_n;
-  law.params.k_t = d.k_t;
-  law.params.gamma_n = d.gamma_n;
-  law.params.gamma_t = d.gamma_t;
-  law.params.mu = sc.material.friction;
-  return law;
+contact::ContactLaw make_law(const Scenario&, const Derived& d) {
+  return d.law;
 }
 
 SimulationConfig make_config(const Scenario& sc, const Derived& d) {

@@ -314,6 +314,103 @@ Body read_body(const toml::table& t, std::size_t index, const std::string& file,
   return b;
 }
 
+// ---- [contact] and [material]: the keys each contact law takes ----
+//
+// A key that does not belong to the chosen model is refused, naming the
+// model it belongs to (docs/contact-laws.md lists them).
+
+/// The models that take each law-specific key.
+struct LawKey {
+  std::string_view section, key;
+  std::initializer_list<std::string_view> models;
+};
+constexpr std::string_view kPaper = "paper", kHertz = "hertz_mindlin", kHooke = "hooke";
+const LawKey kLawKeys[] = {
+    {"material", "youngs_modulus", {kPaper, kHertz}},
+    {"material", "poisson_ratio", {kPaper, kHertz}},
+    {"material", "restitution", {kPaper, kHertz}},
+    {"material", "gamma_n", {kPaper}},
+    {"material", "gamma_t", {kPaper}},
+    {"contact", "impact_velocity", {kHertz}},
+    {"contact", "tangential_damping", {kHertz}},
+    {"contact", "k_n", {kHooke}},
+    {"contact", "k_t", {kHooke}},
+    {"contact", "gamma_n", {kHooke}},
+    {"contact", "gamma_t", {kHooke}},
+};
+
+/// Refuses the keys of `section` that the model does not take.
+void refuse_foreign_keys(Section& s, std::string_view section, const std::string& model) {
+  for (const LawKey& k : kLawKeys) {
+    if (k.section != section || !s.has(k.key)) continue;
+    if (std::find(k.models.begin(), k.models.end(), model) != k.models.end()) continue;
+    std::string owners;
+    for (auto m : k.models)
+      owners += fmt::format("{}\"{}\"", owners.empty() ? "" : " and ", m);
+    std::string hint;
+    if (model == kHooke)
+      hint = "; hooke takes contact.k_n, k_t, gamma_n and gamma_t (and material.density, friction)";
+    else if (model == kHertz)
+      hint = "; hertz_mindlin takes material.youngs_modulus, poisson_ratio, restitution and "
+             "contact.impact_velocity, tangential_damping";
+    else
+      hint = "; paper takes material.youngs_modulus, poisson_ratio, restitution or gamma_n, "
+             "gamma_t";
+    s.fail(k.key, fmt::format("belongs to contact.model {}, not to \"{}\"{}", owners, model, hint));
+  }
+}
+
+void read_contact(Section s, Scenario& sc) {
+  auto& o = sc.contact;
+  o.model = s.choice("model", o.model, {kPaper, kHertz, kHooke});
+  refuse_foreign_keys(s, "contact", o.model);
+  if (o.model == kHertz) {
+    o.impact_velocity = s.optional_number("impact_velocity");
+    if (o.impact_velocity && !(*o.impact_velocity > 0.0))
+      s.fail("impact_velocity", fmt::format("must be > 0 m/s, got {}", *o.impact_velocity));
+    o.tangential_damping = s.non_negative("tangential_damping", o.tangential_damping);
+  } else if (o.model == kHooke) {
+    // LAMMPS's pair_style gran/hooke/history k_n k_t gamma_n gamma_t mu 1.
+    o.k_n = s.required_positive("k_n", "by contact.model \"hooke\"");
+    o.k_t = s.non_negative("k_t", 2.0 / 7.0 * o.k_n);
+    if (!s.has("gamma_n")) s.fail("gamma_n", "missing (required by contact.model \"hooke\")");
+    o.gamma_n = s.non_negative("gamma_n", 0.0);
+    o.gamma_t = s.non_negative("gamma_t", 0.5 * o.gamma_n);
+  }
+  s.check_unknown();
+}
+
+void read_material(Section s, Scenario& sc) {
+  auto& o = sc.material;
+  const std::string& model = sc.contact.model;
+  refuse_foreign_keys(s, "material", model);
+  o.density = s.positive("density", o.density);
+  o.friction = s.non_negative("friction", o.friction);
+  if (model == kHooke) {
+    s.check_unknown();
+    return;
+  }
+  o.youngs_modulus = s.positive("youngs_modulus", o.youngs_modulus);
+  o.poisson_ratio = s.number("poisson_ratio", o.poisson_ratio);
+  if (!(o.poisson_ratio > -1.0 && o.poisson_ratio < 0.5))
+    s.fail("poisson_ratio", fmt::format("must be in (-1, 0.5), got {}", o.poisson_ratio));
+  o.restitution = s.optional_number("restitution");
+  if (model == kPaper) {
+    o.gamma_n = s.optional_number("gamma_n");
+    o.gamma_t = s.optional_number("gamma_t");
+  }
+  if (o.restitution && o.gamma_n)
+    s.fail("gamma_n", "give either restitution or gamma_n, not both");
+  if (o.restitution && !(*o.restitution > 0.0 && *o.restitution <= 1.0))
+    s.fail("restitution", fmt::format("must be in (0, 1], got {}", *o.restitution));
+  if (o.gamma_n && *o.gamma_n < 0) s.fail("gamma_n", "must be >= 0");
+  if (o.gamma_t && *o.gamma_t < 0) s.fail("gamma_t", "must be >= 0");
+  if (!o.restitution && !o.gamma_n) o.restitution = 0.5;
+  s.check_unknown();
+}
+
+// ---- end of the law-specific keys ----
+
 Scenario read(const toml::table& doc, const std::string& file, const std::string& base_dir) {
   Scenario sc;
   sc.file = file;
@@ -367,32 +464,8 @@ Scenario read(const toml::table& doc, const std::string& file, const std::string
     }
     s.check_unknown();
   }
-  {
-    Section s = root.table("material");
-    auto& o = sc.material;
-    o.density = s.positive("density", o.density);
-    o.youngs_modulus = s.positive("youngs_modulus", o.youngs_modulus);
-    o.poisson_ratio = s.number("poisson_ratio", o.poisson_ratio);
-    if (!(o.poisson_ratio > -1.0 && o.poisson_ratio < 0.5))
-      s.fail("poisson_ratio", fmt::format("must be in (-1, 0.5), got {}", o.poisson_ratio));
-    o.friction = s.non_negative("friction", o.friction);
-    o.restitution = s.optional_number("restitution");
-    o.gamma_n = s.optional_number("gamma_n");
-    o.gamma_t = s.optional_number("gamma_t");
-    if (o.restitution && o.gamma_n)
-      s.fail("gamma_n", "give either restitution or gamma_n, not both");
-    if (o.restitution && !(*o.restitution > 0.0 && *o.restitution <= 1.0))
-      s.fail("restitution", fmt::format("must be in (0, 1], got {}", *o.restitution));
-    if (o.gamma_n && *o.gamma_n < 0) s.fail("gamma_n", "must be >= 0");
-    if (o.gamma_t && *o.gamma_t < 0) s.fail("gamma_t", "must be >= 0");
-    if (!o.restitution && !o.gamma_n) o.restitution = 0.5;
-    s.check_unknown();
-  }
-  {
-    Section s = root.table("contact");
-    sc.contact.model = s.choice("model", sc.contact.model, {"paper"});
-    s.check_unknown();
-  }
+  read_contact(root.table("contact"), sc);
+  read_material(root.table("material"), sc);
   {
     Section s = root.table("neighbor");
     sc.neighbor.skin = s.positive("skin", sc.neighbor.skin);
@@ -471,6 +544,7 @@ Scenario read(const toml::table& doc, const std::string& file, const std::string
     o.snapshots = s.numbers("snapshots", {});
     for (double t : o.snapshots)
       if (t < 0) s.fail("snapshots", "times must be >= 0");
+    o.vtk_interval = s.non_negative("vtk_interval", o.vtk_interval);
     s.check_unknown();
   }
   root.check_unknown();
