@@ -7,12 +7,14 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 
 #include "demix/core/error.hpp"
 #include "demix/engine/simulation.hpp"
 #include "demix/io/atomic_file.hpp"
 #include "demix/io/particle_csv.hpp"
 #include "demix/io/progress.hpp"
+#include "demix/io/vtk.hpp"
 #include "demix/scenario/scenario_json.hpp"
 #include "demix/scenario/setup.hpp"
 
@@ -213,6 +215,16 @@ Json run_scenario(const Scenario& sc, const RunOptions& opt) {
   };
   write_due_snapshots(0);
 
+  // ParaView series (output.vtk_interval > 0): every vtk_every steps from t = 0.
+  std::optional<VtkSeries> vtk;
+  std::uint64_t vtk_every = 0;
+  if (sc.output.vtk_interval > 0.0) {
+    vtk.emplace(dir);
+    vtk_every =
+        std::max<std::uint64_t>(1, std::uint64_t(std::llround(sc.output.vtk_interval / d.dt)));
+    vtk->write(sim.particles(), sim.walls(), sim.time());
+  }
+
   Progress progress(show, "run", sc.simulation.duration);
   const auto t_prod = Clock::now();
   double max_overlap_sample = 0.0;
@@ -230,8 +242,13 @@ Json run_scenario(const Scenario& sc, const RunOptions& opt) {
       progress.update(sim.time(), double(k) * n);
     }
     write_due_snapshots(k);
+    if (vtk && k % vtk_every == 0) vtk->write(sim.particles(), sim.walls(), sim.time());
   }
   progress.finish();
+  if (vtk) {
+    vtk->finish();
+    summary["vtk_files"] = std::uint64_t(vtk->moments().size());
+  }
   const double prod_seconds = seconds_since(t_prod);
 
   // --- outputs ---
