@@ -40,7 +40,8 @@ target_compile_definitions(demix_lib PRIVATE DEMIX_VERSION="${PROJECT_VERSION}"
 
 add_executable(demix apps/demix/main.cpp)
 target_link_libraries(demix PRIVATE demix_lib CLI11::CLI11)
-target_compile_definitions(demix PRIVATE DEMIX_VERSION_STRING="${PROJECT_VERSION}")
+target_compile_definitions(demix PRIVATE DEMIX_VERSION_STRING="${PROJECT_VERSION}"
+                                        DEMIX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(demix PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 if(DEMIX_BUILD_TESTS)

@@ -19,7 +19,7 @@ build: deps
 	cmake --build $(BUILD) -j $(JOBS)
 
 paper: build
-	./$(BUILD)/demix paper --out out/paper
+	./$(BUILD)/demix paper --out out/paper --overwrite
 
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)

@@ -3,13 +3,16 @@
 //
 //   demix run SCENARIO.toml [--out DIR] [--set k=v]... [--threads N] [--quiet] [--overwrite]
 //   demix validate SCENARIO.toml [--set k=v]...
-#include <CLI/CLI.hpp>
+//   demix paper [--out DIR] [--quick] [--quiet] [--overwrite] [--set k=v]...
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 
 #include "demix/core/error.hpp"
+#include "demix/run/paper_study.hpp"
 #include "demix/run/runner.hpp"
 #include "demix/scenario/scenario_json.hpp"
 #include "demix/scenario/setup.hpp"
@@ -19,23 +22,35 @@ namespace {
 
 using namespace demix;
 
+/// Path of this executable, for the runs `demix paper` starts.
+std::string fs_self() {
+  std::error_code ec;
+  const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string("demix") : p.string();
+}
+
 int validate(const std::string& file, const std::vector<std::string>& sets) {
   const Scenario sc = read_scenario_file(file, sets);
   const Particles p = make_particles(sc);
   const Derived d = derive(sc, p);
   fmt::print("scenario      {}\n", file);
-  fmt::print("particles     {} (radius {:.4g} .. {:.4g} m){}\n", p.size(), d.radius_min, d.radius_max,
-             sc.particles.file.empty() ? ", placed at random" : fmt::format(", from {}", sc.particles.file));
-  fmt::print("contact law   {}: k_n = {:.6g} Pa, k_t = {:.6g} Pa, gamma_n = {:.6g} 1/s, gamma_t = {:.6g} 1/s\n",
-             sc.contact.model, d.k_n, d.k_t, d.gamma_n, d.gamma_t);
-  fmt::print("restitution   e = {:.6g} for a pair of radius {:.4g} m\n", d.restitution, d.reference_radius);
+  fmt::print("particles     {} (radius {:.4g} .. {:.4g} m){}\n", p.size(), d.radius_min,
+             d.radius_max,
+             sc.particles.file.empty() ? ", placed at random"
+                                       : fmt::format(", from {}", sc.particles.file));
+  fmt::print(
+      "contact law   {}: k_n = {:.6g} Pa, k_t = {:.6g} Pa, gamma_n = {:.6g} 1/s, gamma_t = {:.6g} "
+      "1/s\n",
+      sc.contact.model, d.k_n, d.k_t, d.gamma_n, d.gamma_t);
+  fmt::print("restitution   e = {:.6g} for a pair of radius {:.4g} m\n", d.restitution,
+             d.reference_radius);
   fmt::print("contact time  t_c = {:.6g} s (shortest)\n", d.contact_time);
   fmt::print("time step     dt = {:.6g} s = t_c / {:.4g}{}\n", d.dt, d.contact_time / d.dt,
              sc.simulation.dt ? "" : " (auto)");
-  fmt::print("damping       fastest rate {:.6g} 1/s: rate x dt = {:.3g} (stable up to {:g})\n", d.damping_rate,
-             d.damping_rate * d.dt, d.damping_limit);
-  fmt::print("steps         {} for {:g} s, a sample every {} steps\n", d.steps, sc.simulation.duration,
-             d.sample_every);
+  fmt::print("damping       fastest rate {:.6g} 1/s: rate x dt = {:.3g} (stable up to {:g})\n",
+             d.damping_rate, d.damping_rate * d.dt, d.damping_limit);
+  fmt::print("steps         {} for {:g} s, a sample every {} steps\n", d.steps,
+             sc.simulation.duration, d.sample_every);
   fmt::print("memory        about {:.1f} MB\n", double(d.memory_bytes) / 1e6);
   fmt::print("resolved scenario and derived values:\n");
   Json j = Json::object();
@@ -48,7 +63,8 @@ int validate(const std::string& file, const std::vector<std::string>& sets) {
 int run(const std::string& file, const std::vector<std::string>& sets, const RunOptions& opt) {
   const Scenario sc = read_scenario_file(file, sets);
   const Json summary = run_scenario(sc, opt);
-  if (!opt.quiet) fmt::print("done: outputs in {}\n", opt.out_dir.empty() ? sc.output.dir : opt.out_dir);
+  if (!opt.quiet)
+    fmt::print("done: outputs in {}\n", opt.out_dir.empty() ? sc.output.dir : opt.out_dir);
   return kExitOk;
 }
 
@@ -70,11 +86,29 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--threads", opt.threads, "OpenMP threads (default: all cores)")
       ->check(CLI::Range(1, 1024));
   run_cmd->add_flag("--quiet", opt.quiet, "No progress display");
-  run_cmd->add_flag("--overwrite", opt.overwrite, "Replace the outputs of an earlier run in the folder");
+  run_cmd->add_flag("--overwrite", opt.overwrite,
+                    "Replace the outputs of an earlier run in the folder");
 
-  CLI::App* validate_cmd = app.add_subcommand("validate", "Check a scenario and print what it resolves to");
+  CLI::App* validate_cmd =
+      app.add_subcommand("validate", "Check a scenario and print what it resolves to");
   validate_cmd->add_option("scenario", file, "Scenario file (TOML)")->required();
-  validate_cmd->add_option("--set", sets, "Override a scenario key: section.key=value (repeatable)");
+  validate_cmd->add_option("--set", sets,
+                           "Override a scenario key: section.key=value (repeatable)");
+
+  PaperStudyOptions paper;
+  paper.scenario = DEMIX_SOURCE_DIR "/scenarios/paper.toml";
+  paper.figures_script = DEMIX_SOURCE_DIR "/tools/paper_figures.py";
+  CLI::App* paper_cmd = app.add_subcommand(
+      "paper", "Run the paper's study (mu = 0.2, 0.5, 0.8), draw its figures and report");
+  paper_cmd->add_option("--out", paper.out_dir, "Output folder")->capture_default_str();
+  paper_cmd->add_option("--scenario", paper.scenario, "The study's scenario")
+      ->capture_default_str();
+  paper_cmd->add_flag("--quick", paper.quick,
+                      "A short study for a first look (10 s of stirring per run)");
+  paper_cmd->add_option("--set", paper.overrides,
+                        "Override a scenario key in every run (repeatable)");
+  paper_cmd->add_flag("--quiet", paper.quiet, "No progress display");
+  paper_cmd->add_flag("--overwrite", paper.overwrite, "Replace the outputs of an earlier study");
 
   try {
     app.parse(argc, argv);
@@ -90,6 +124,10 @@ int main(int argc, char** argv) {
   try {
     if (*run_cmd) return run(file, sets, opt);
     if (*validate_cmd) return validate(file, sets);
+    if (*paper_cmd) {
+      paper.executable = fs_self();
+      return run_paper_study(paper);
+    }
   } catch (const InputError& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return kExitBadInput;

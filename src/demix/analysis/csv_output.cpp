@@ -10,38 +10,11 @@
 #include <system_error>
 
 #include "demix/core/error.hpp"
+#include "demix/io/atomic_file.hpp"
 
 namespace demix {
 
-void write_file_atomically(const std::filesystem::path& path, std::string_view content) {
-  std::filesystem::path tmp = path;
-  tmp += ".tmp";
-  std::error_code ignored;
-  {
-    errno = 0;
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out)
-      throw RunError(fmt::format("cannot open '{}' for writing: {}", tmp.string(),
-                                 errno ? std::strerror(errno) : "unknown error"));
-    out.write(content.data(), static_cast<std::streamsize>(content.size()));
-    out.close();
-    if (!out) {
-      const int err = errno;
-      std::filesystem::remove(tmp, ignored);
-      throw RunError(fmt::format("writing '{}' failed: {}", tmp.string(),
-                                 err ? std::strerror(err) : "unknown error"));
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ignored);
-    throw RunError(
-        fmt::format("cannot rename '{}' to '{}': {}", tmp.string(), path.string(), ec.message()));
-  }
-}
-
-void write_velocity_field_csv(const VelocityFieldAccumulator& acc, Plane plane,
+void write_velocity_field_csv(const VelocityFieldAccumulator& acc, FieldPlane plane,
                               const std::filesystem::path& path) {
   static constexpr const char* kAxis[3] = {"x", "y", "z"};
   const auto axes = plane_axes(plane);
@@ -56,14 +29,14 @@ void write_velocity_field_csv(const VelocityFieldAccumulator& acc, Plane plane,
                      acc.cell_centre(b), m[0], m[1], f.count[f.index(a, b)]);
     }
   }
-  write_file_atomically(path, std::string_view(buf.data(), buf.size()));
+  write_file_atomically(path.string(), std::string_view(buf.data(), buf.size()));
 }
 
 void write_velocity_fields_csv(const VelocityFieldAccumulator& acc,
                                const std::filesystem::path& dir) {
-  write_velocity_field_csv(acc, Plane::kXY, dir / "velocity_field_xy.csv");
-  write_velocity_field_csv(acc, Plane::kXZ, dir / "velocity_field_xz.csv");
-  write_velocity_field_csv(acc, Plane::kYZ, dir / "velocity_field_yz.csv");
+  write_velocity_field_csv(acc, FieldPlane::kXY, dir / "velocity_field_xy.csv");
+  write_velocity_field_csv(acc, FieldPlane::kXZ, dir / "velocity_field_xz.csv");
+  write_velocity_field_csv(acc, FieldPlane::kYZ, dir / "velocity_field_yz.csv");
 }
 
 void write_trajectories_csv(const TrajectoryRecorder& rec, const std::filesystem::path& path) {
@@ -72,7 +45,7 @@ void write_trajectories_csv(const TrajectoryRecorder& rec, const std::filesystem
   fmt::format_to(out, "t,id,x,y,z\n");
   for (const TrajectoryRow& r : rec.rows)
     fmt::format_to(out, "{:.17g},{},{:.17g},{:.17g},{:.17g}\n", r.t, r.id, r.x.x, r.x.y, r.x.z);
-  write_file_atomically(path, std::string_view(buf.data(), buf.size()));
+  write_file_atomically(path.string(), std::string_view(buf.data(), buf.size()));
 }
 
 void write_radius_histogram_csv(const RadiusHistogram& hist, const std::filesystem::path& path) {
@@ -81,7 +54,7 @@ void write_radius_histogram_csv(const RadiusHistogram& hist, const std::filesyst
   fmt::format_to(out, "r_lo,r_hi,count\n");
   for (std::size_t k = 0; k < hist.counts.size(); ++k)
     fmt::format_to(out, "{:.17g},{:.17g},{}\n", hist.edge(k), hist.edge(k + 1), hist.counts[k]);
-  write_file_atomically(path, std::string_view(buf.data(), buf.size()));
+  write_file_atomically(path.string(), std::string_view(buf.data(), buf.size()));
 }
 
 }  // namespace demix

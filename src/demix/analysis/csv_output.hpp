@@ -13,14 +13,11 @@
 
 namespace demix {
 
-/// Writes `content` to `path` via a temporary file and a rename.
-void write_file_atomically(const std::filesystem::path& path, std::string_view content);
-
 /// One plane's field: columns `a,b,va,vb,count` named after the plane (e.g.
 /// `x,y,vx,vy,count`), one row per cell, the first axis varying slowest. Cell
 /// centres in m, mean velocities in m/s (0 for an empty cell), count = number of
 /// particle-samples in the cell.
-void write_velocity_field_csv(const VelocityFieldAccumulator& acc, Plane plane,
+void write_velocity_field_csv(const VelocityFieldAccumulator& acc, FieldPlane plane,
                               const std::filesystem::path& path);
 
 /// The three planes into `dir`: velocity_field_xy.csv, velocity_field_xz.csv,

@@ -7,7 +7,9 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 
+#include "demix/analysis/paper_analysis.hpp"
 #include "demix/core/error.hpp"
 #include "demix/engine/simulation.hpp"
 #include "demix/io/atomic_file.hpp"
@@ -74,38 +76,66 @@ void check_blow_up(const Simulation& sim) {
   }
 }
 
-/// One row of timeseries.csv.
-struct Sampler {
-  std::vector<std::string> moving_bodies;  // names of bodies that move
-  std::vector<int> moving_index;
-
-  explicit Sampler(const WallSet& walls) {
+/// The rows of timeseries.csv: energies, contacts and overlap, the position of
+/// every moving body, and (when analysis is on) the paper's measures.
+class Sampler {
+ public:
+  Sampler(const WallSet& walls, PaperAnalysis* analysis) : analysis_(analysis) {
     for (std::size_t b = 0; b < walls.bodies().size(); ++b)
-      if (walls.bodies()[b].motion.type != Motion::Type::kStatic) {
-        moving_bodies.push_back(walls.bodies()[b].name);
-        moving_index.push_back(int(b));
-      }
+      if (walls.bodies()[b].motion.type != Motion::Type::kStatic) moving_.push_back(int(b));
   }
 
-  std::string header() const {
+  std::string header(const WallSet& walls) const {
     std::string h = "t,kinetic_energy,rotational_energy,contacts,max_relative_overlap";
-    for (const auto& name : moving_bodies)
-      h += fmt::format(",{}_displacement", name);
+    for (int b : moving_)
+      h += fmt::format(",{}_displacement", walls.bodies()[std::size_t(b)].name);
+    if (analysis_) h += ",Pi_x,Pi_y,Pi_z,Pi,y_small,y_large,y_all,H_PB,Y_small,Y_large,Y_all";
     return h + "\n";
   }
 
-  std::string row(const Simulation& sim, double max_overlap) const {
+  /// Samples the state (feeding the analysis' accumulators) and formats a row.
+  std::string row(const Simulation& sim, double max_overlap) {
     const Particles& p = sim.particles();
     std::string r =
         fmt::format("{:.12g},{:.17g},{:.17g},{},{:.17g}", sim.time(), p.kinetic_energy(),
                     p.rotational_energy(), sim.last_forces().contacts(), max_overlap);
-    for (int b : moving_index) {
+    for (int b : moving_) {
       const Body& body = sim.walls().bodies()[std::size_t(b)];
       r += fmt::format(",{:.17g}", dot(sim.walls().body_offset(b), body.motion.direction));
     }
+    if (analysis_) {
+      const PaperSample s = analysis_->sample(sim.time(), p.id, p.x, p.v, p.radius);
+      const auto& m = s.mixing;
+      const auto& g = s.segregation;
+      r += fmt::format(
+          ",{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:."
+          "17g}",
+          m.pi_x, m.pi_y, m.pi_z, m.pi, g.y_small, g.y_large, g.y_all, g.h_pb, g.Y_small, g.Y_large,
+          g.Y_all);
+    }
     return r + "\n";
   }
+
+ private:
+  PaperAnalysis* analysis_;
+  std::vector<int> moving_;
 };
+
+/// The paper's measures for this scenario: the box, the radius range of the
+/// distribution (or of the particles read), R_V, grids and seed.
+PaperAnalysisParams analysis_params(const Scenario& sc, const Derived& d) {
+  PaperAnalysisParams a;
+  a.box = sc.domain.size;
+  const bool from_file = !sc.particles.file.empty();
+  a.r_min = from_file ? d.radius_min : sc.particles.radius_min;
+  a.r_max = from_file ? d.radius_max : sc.particles.radius_max;
+  a.r_v = sc.analysis.averaging_radius;
+  a.velocity_cell = sc.analysis.field_cell;
+  a.trajectory_count = std::size_t(sc.analysis.trajectories);
+  a.trajectory_seed = sc.simulation.seed;
+  a.histogram_bins = std::size_t(sc.analysis.histogram_bins);
+  return a;
+}
 
 std::string snapshot_name(double t) {
   return fmt::format("particles_t{:g}.csv", t);
@@ -191,10 +221,15 @@ Json run_scenario(const Scenario& sc, const RunOptions& opt) {
   write_particle_csv(path("particles_initial.csv"), sim.particles());
 
   // --- production ---
-  Sampler sampler(sim.walls());
+  std::optional<PaperAnalysis> analysis;
+  if (sc.analysis.enabled) {
+    const Particles& p = sim.particles();
+    analysis.emplace(analysis_params(sc, d), p.id, p.radius);
+  }
+  Sampler sampler(sim.walls(), analysis ? &*analysis : nullptr);
   StreamingFile series;
   series.open(path("timeseries.csv"));
-  series.write(sampler.header());
+  series.write(sampler.header(sim.walls()));
   series.write(sampler.row(sim, sim.last_forces().max_relative_overlap));
   double overlap_sum = sim.mean_relative_overlap();
   std::uint64_t overlap_samples = 1;
@@ -237,6 +272,14 @@ Json run_scenario(const Scenario& sc, const RunOptions& opt) {
   // --- outputs ---
   write_particle_csv(path("particles_final.csv"), sim.particles());
   series.commit();
+  if (analysis) {
+    analysis->write_files(dir);
+    const PbResult pb = analysis->pb();
+    summary["P_B"] = pb.pb;
+    summary["P_B_x"] = pb.pb_x;
+    summary["P_B_y"] = pb.pb_y;
+    summary["P_B_z"] = pb.pb_z;
+  }
   summary["final_time"] = sim.time();
   summary["final_kinetic_energy"] = sim.particles().kinetic_energy();
   summary["final_rotational_energy"] = sim.particles().rotational_energy();

@@ -1,5 +1,6 @@
 // Tests of the CSV writers and of PaperAnalysis, which ties the measures together.
 #include "demix/analysis/csv_output.hpp"
+#include "demix/io/atomic_file.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -52,8 +53,8 @@ class CsvOutput : public ::testing::Test {
 
 TEST_F(CsvOutput, AtomicWriteReplacesAndLeavesNoTemporary) {
   const fs::path p = dir_ / "a.txt";
-  write_file_atomically(p, "first\n");
-  write_file_atomically(p, "second\n");
+  write_file_atomically(p.string(), "first\n");
+  write_file_atomically(p.string(), "second\n");
   EXPECT_EQ(lines(p), std::vector<std::string>{"second"});
   EXPECT_FALSE(fs::exists(dir_ / "a.txt.tmp"));
 }
@@ -61,7 +62,7 @@ TEST_F(CsvOutput, AtomicWriteReplacesAndLeavesNoTemporary) {
 TEST_F(CsvOutput, IoFailuresThrowRunError) {
   // A missing directory: the temporary cannot be opened.
   try {
-    write_file_atomically(dir_ / "missing" / "a.csv", "x\n");
+    write_file_atomically((dir_ / "missing" / "a.csv").string(), "x\n");
     FAIL() << "no exception";
   } catch (const RunError& e) {
     EXPECT_NE(std::string(e.what()).find("missing"), std::string::npos) << e.what();
@@ -70,7 +71,7 @@ TEST_F(CsvOutput, IoFailuresThrowRunError) {
   // is removed and the directory is untouched.
   const fs::path blocked = dir_ / "blocked.csv";
   fs::create_directories(blocked / "inside");
-  EXPECT_THROW(write_file_atomically(blocked, "x\n"), RunError);
+  EXPECT_THROW(write_file_atomically(blocked.string(), "x\n"), RunError);
   EXPECT_FALSE(fs::exists(dir_ / "blocked.csv.tmp"));
   EXPECT_TRUE(fs::is_directory(blocked / "inside"));
 }
