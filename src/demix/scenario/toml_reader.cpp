@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -19,16 +20,25 @@ namespace {
 
 namespace fs = std::filesystem;
 
+/// What messages refer to: the file, and the keys that a --set override
+/// replaced (key path as in messages, e.g. "body[0].motion.speed" -> the
+/// override's text).
+struct Origins {
+  std::string file;
+  std::map<std::string, std::string> overrides;
+};
+
 /// Where a node came from, for messages: "file:line" or "--set ...".
-std::string where(const toml::node* n, const std::string& file) {
-  if (n && n->source().path && *n->source().path != file) return std::string(*n->source().path);
-  if (n && n->source().begin.line > 0) return fmt::format("{}:{}", file, n->source().begin.line);
-  return file;
+std::string where(const toml::node* n, const Origins& o, const std::string& key) {
+  for (const auto& [k, text] : o.overrides)
+    if (key == k || key.rfind(k + ".", 0) == 0 || key.rfind(k + "[", 0) == 0) return text;
+  if (n && n->source().begin.line > 0) return fmt::format("{}:{}", o.file, n->source().begin.line);
+  return o.file;
 }
 
-[[noreturn]] void fail_at(const toml::node* n, const std::string& file, const std::string& key,
+[[noreturn]] void fail_at(const toml::node* n, const Origins& o, const std::string& key,
                           const std::string& msg) {
-  throw InputError(fmt::format("{}: {}: {}", where(n, file), key, msg));
+  throw InputError(fmt::format("{}: {}: {}", where(n, o, key), key, msg));
 }
 
 std::string type_name(const toml::node& n) {
@@ -54,9 +64,9 @@ std::string type_name(const toml::node& n) {
 /// used, so that every key left over can be reported as unknown.
 class Section {
  public:
-  Section(const toml::table* table, std::string path, const std::string& file,
+  Section(const toml::table* table, std::string path, const Origins& origins,
           const toml::node* anchor = nullptr)
-      : table_(table), path_(std::move(path)), file_(file), anchor_(anchor ? anchor : table) {}
+      : table_(table), path_(std::move(path)), file_(origins), anchor_(anchor ? anchor : table) {}
 
   bool present() const { return table_ != nullptr; }
   bool has(std::string_view key) const { return table_ && table_->get(key); }
@@ -184,19 +194,19 @@ class Section {
     }
   }
 
-  const std::string& file() const { return file_; }
-  const toml::table* raw() const { return table_; }
+  const Origins& origins() const { return file_; }
 
  private:
   const toml::table* table_;
   std::string path_;
-  const std::string& file_;
+  const Origins& file_;
   const toml::node* anchor_;
   std::set<std::string> used_;
 };
 
-/// Applies one "a.b.c=value" override to the document.
-void apply_override(toml::table& doc, const std::string& text) {
+/// Applies one "a.b.c=value" override to the document and records where the
+/// key's value now comes from.
+void apply_override(toml::table& doc, const std::string& text, Origins& origins) {
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0)
     throw InputError(fmt::format("--set {}: expected section.key=value", text));
@@ -218,6 +228,12 @@ void apply_override(toml::table& doc, const std::string& text) {
     parts.push_back(part);
   if (parts.empty() || std::any_of(parts.begin(), parts.end(), [](auto& s) { return s.empty(); }))
     throw InputError(fmt::format("{}: malformed key path", origin));
+
+  std::string key;  // as messages write it: body[0].motion.speed
+  for (const std::string& part : parts)
+    key += std::all_of(part.begin(), part.end(), ::isdigit) ? fmt::format("[{}]", part)
+                                                            : (key.empty() ? part : "." + part);
+  origins.overrides[key] = origin;
 
   toml::node* cur = &doc;
   for (std::size_t k = 0; k + 1 < parts.size(); ++k) {
@@ -280,7 +296,7 @@ Motion read_motion(Section s) {
   return m;
 }
 
-Body read_body(const toml::table& t, std::size_t index, const std::string& file,
+Body read_body(const toml::table& t, std::size_t index, const Origins& file,
                std::set<std::string>& names) {
   Section s(&t, fmt::format("body[{}]", index), file);
   Body b;
@@ -314,11 +330,11 @@ Body read_body(const toml::table& t, std::size_t index, const std::string& file,
   return b;
 }
 
-Scenario read(const toml::table& doc, const std::string& file, const std::string& base_dir) {
+Scenario read(const toml::table& doc, const Origins& file, const std::string& base_dir) {
   Scenario sc;
-  sc.file = file;
+  sc.file = file.file;
   sc.base_dir = base_dir;
-  if (doc.empty()) throw InputError(fmt::format("{}: the scenario is empty", file));
+  if (doc.empty()) throw InputError(fmt::format("{}: the scenario is empty", file.file));
   Section root(&doc, "", file);
 
   {
@@ -492,9 +508,10 @@ Scenario read_scenario_string(std::string_view text, const std::string& name,
                               const std::string& base_dir,
                               const std::vector<std::string>& overrides) {
   toml::table doc = parse(text, name);
+  Origins origins{name, {}};
   for (const std::string& o : overrides)
-    apply_override(doc, o);
-  return read(doc, name, base_dir);
+    apply_override(doc, o, origins);
+  return read(doc, origins, base_dir);
 }
 
 Scenario read_scenario_file(const std::string& path, const std::vector<std::string>& overrides) {

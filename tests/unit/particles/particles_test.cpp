@@ -18,7 +18,8 @@ TEST(Particles, MassAndInertiaFromDensity) {
 
 TEST(Particles, PermuteMovesEveryField) {
   Particles p;
-  for (int k = 0; k < 4; ++k) p.add(k + 1, 0.01 * (k + 1), 700.0, {double(k), 0, 0});
+  for (int k = 0; k < 4; ++k)
+    p.add(k + 1, 0.01 * (k + 1), 700.0, {double(k), 0, 0});
   p.set_gear_storage(true);
   p.x_deriv[3][2] = {5, 5, 5};
   p.permute({2, 0, 3, 1});
