@@ -258,6 +258,7 @@ Json run_scenario(const Scenario& sc, const RunOptions& opt) {
     if (k % d.sample_every == 0 || k == d.steps) {
       check_blow_up(sim);
       series.write(sampler.row(sim, max_overlap_sample));
+      series.flush();  // a row per sample: progress is visible, little is lost on a crash
       overlap_sum += sim.mean_relative_overlap();
       ++overlap_samples;
       max_overlap_run = std::max(max_overlap_run, max_overlap_sample);
