@@ -115,7 +115,7 @@ struct LawValue {
 
 /// Values derived from a scenario: what the run will actually use.
 struct Derived {
-  contact::ContactLaw law;  ///< the law with its derived parameters (make_law returns it)
+  contact::ContactLaw law;           ///< the law with its derived parameters (make_law returns it)
   std::vector<LawValue> law_values;  ///< the law's parameters, named, with units
   // The law's main coefficients, by model:
   //   paper:         k_n, k_t in Pa; gamma_n, gamma_t in 1/s
@@ -126,7 +126,7 @@ struct Derived {
   double gamma_n = 0, gamma_t = 0;
   double restitution = 0;       ///< e of the reference pair
   double reference_radius = 0;  ///< radius of the reference (mean-sized) pair, m
-  double contact_time = 0;      ///< shortest contact duration t_c, s (hertz: at the reference speed)
+  double contact_time = 0;  ///< shortest contact duration t_c, s (hertz: at the reference speed)
   /// The time the step must resolve (t_c, or the Rayleigh time t_R for
   /// hertz_mindlin without contact.impact_velocity), s; "auto" takes
   /// time_scale / auto_steps, and a dt above time_scale / min_steps is refused.
@@ -134,7 +134,7 @@ struct Derived {
   double auto_steps = 20, min_steps = 10;
   std::string time_scale_name = "t_c";  ///< as printed: "t_c" or "t_R"
   std::string time_scale_what;          ///< e.g. "the shortest contact, of two 0.005 m spheres"
-  double impact_velocity = 0;  ///< hertz: the normal speed of the reference collision, m/s
+  double impact_velocity = 0;           ///< hertz: the normal speed of the reference collision, m/s
   /// Fastest damping rate of a contact, 1/s: paper and hooke max(gamma_n,
   /// 3.5 gamma_t); hertz_mindlin max(1, 3.5 kappa) c_n / m* at the largest
   /// overlap of the reference collision.

@@ -232,16 +232,15 @@ Derived derive(const Scenario& sc, const Particles& p) {
           "{}: simulation.dt: {:.4g} s is above {}/{:g} = {:.4g} s ({} = {:.4g} s, {}): a "
           "collision would take too few steps and be resolved wrongly. Use dt = \"auto\" "
           "({}/{:g}) or set simulation.force_dt = true",
-          sc.file, d.dt, d.time_scale_name, d.min_steps, coarsest, d.time_scale_name,
-          d.time_scale, d.time_scale_what, d.time_scale_name, d.auto_steps));
+          sc.file, d.dt, d.time_scale_name, d.min_steps, coarsest, d.time_scale_name, d.time_scale,
+          d.time_scale_what, d.time_scale_name, d.auto_steps));
   } else {
     // time_scale / auto_steps (t_c / 20), rounded down so that the sample
     // interval is a whole number of steps: samples then fall on multiples of
     // the interval (the bar's period of 20 s is exactly 400 samples of
     // 0.05 s). Smaller if the damping needs it.
     const double interval = sc.output.sample_interval;
-    d.dt = interval /
-           std::ceil(interval / std::min(d.time_scale / d.auto_steps, stable_dt) - 1e-9);
+    d.dt = interval / std::ceil(interval / std::min(d.time_scale / d.auto_steps, stable_dt) - 1e-9);
   }
   d.sample_every =
       std::max<std::uint64_t>(1, std::uint64_t(std::llround(sc.output.sample_interval / d.dt)));

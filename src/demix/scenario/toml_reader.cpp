@@ -367,11 +367,13 @@ void refuse_foreign_keys(Section& s, std::string_view section, const std::string
     if (model == kHooke)
       hint = "; hooke takes contact.k_n, k_t, gamma_n and gamma_t (and material.density, friction)";
     else if (model == kHertz)
-      hint = "; hertz_mindlin takes material.youngs_modulus, poisson_ratio, restitution and "
-             "contact.impact_velocity, tangential_damping";
+      hint =
+          "; hertz_mindlin takes material.youngs_modulus, poisson_ratio, restitution and "
+          "contact.impact_velocity, tangential_damping";
     else
-      hint = "; paper takes material.youngs_modulus, poisson_ratio, restitution or gamma_n, "
-             "gamma_t";
+      hint =
+          "; paper takes material.youngs_modulus, poisson_ratio, restitution or gamma_n, "
+          "gamma_t";
     s.fail(k.key, fmt::format("belongs to contact.model {}, not to \"{}\"{}", owners, model, hint));
   }
 }
@@ -415,8 +417,7 @@ void read_material(Section s, Scenario& sc) {
     o.gamma_n = s.optional_number("gamma_n");
     o.gamma_t = s.optional_number("gamma_t");
   }
-  if (o.restitution && o.gamma_n)
-    s.fail("gamma_n", "give either restitution or gamma_n, not both");
+  if (o.restitution && o.gamma_n) s.fail("gamma_n", "give either restitution or gamma_n, not both");
   if (o.restitution && !(*o.restitution > 0.0 && *o.restitution <= 1.0))
     s.fail("restitution", fmt::format("must be in (0, 1], got {}", *o.restitution));
   if (o.gamma_n && *o.gamma_n < 0) s.fail("gamma_n", "must be >= 0");
