@@ -175,6 +175,14 @@ def hooke(sc, wall):
     ]
 
 
+def bed_at_rest(sc):
+    src = ("a settled bed is at rest; forcing the paper law's gamma_t = gamma_n at t_c/20 "
+           "(3.5 gamma_t dt = 0.126, refused by the damping check) leaves this bed's median "
+           "speed at 3.6e-4 m/s")
+    return [Check("median particle speed at t = 1.5 s", "m/s", "median_speed", 0.0, 1e-5, src,
+                  True)]
+
+
 GLASS = []
 LIMESTONE = ["material.youngs_modulus=2.0e10", "material.poisson_ratio=0.25",
              "material.density=2500.0"]
@@ -213,6 +221,12 @@ CASES += [
          "rolling.toml", "run", rolling, ["contact.model=hertz_mindlin"]),
     Case("rolling_hooke", "Sphere sliding then rolling on a plane, hooke", "rolling_hooke.toml",
          "run", rolling),
+    Case("bed_paper", "120 spheres settle in a box, paper law", "bed.toml", "run", bed_at_rest),
+    Case("bed_hertz_mindlin", "120 spheres settle in a box, hertz_mindlin", "bed.toml", "run",
+         bed_at_rest, ["contact.model=hertz_mindlin"]),
+    Case("bed_hooke", "120 spheres settle in a box, hooke (k_n = 2e4 N/m, gamma_n = 800 1/s)",
+         "bed.toml", "run", bed_at_rest,
+         ["contact.model=hooke", "contact.k_n=20000.0", "contact.gamma_n=800.0"]),
     Case("paper_head_on", "paper law, head-on pair of mean-sized spheres, e = 0.5",
          "paper_pair.toml", "run", paper_pair, phases=16),
     Case("paper_wall", "paper law, mean-sized sphere on a wall, e = 0.5", "paper_wall.toml", "run",

@@ -44,10 +44,12 @@ def load_scenario(case):
         for part in parts[:-1]:
             node = node.setdefault(part, {})
         node[parts[-1]] = v
-    with open(os.path.join(CASE_DIR, doc["particles"]["file"])) as f:
-        particles = [{k: (int(v) if k == "id" else float(v)) for k, v in row.items()}
-                     for row in csv.DictReader(f)]
-    particles.sort(key=lambda p: p["id"])
+    particles = []  # from the particle file, if the scenario has one
+    if "file" in doc.get("particles", {}):
+        with open(os.path.join(CASE_DIR, doc["particles"]["file"])) as f:
+            particles = [{k: (int(v) if k == "id" else float(v)) for k, v in row.items()}
+                         for row in csv.DictReader(f)]
+        particles.sort(key=lambda p: p["id"])
     return SimpleNamespace(material=doc.get("material", {}), contact=doc.get("contact", {}),
                            gravity=doc.get("simulation", {}).get("gravity", [0, -9.81, 0]),
                            particles=particles, doc=doc)
@@ -105,6 +107,8 @@ def run_case(case, sc, args):
     its free flight had it k dt / N earlier."""
     out = os.path.join(args.work, case.name)
     results = [run_once(case, args, out)]
+    if case.phases == 1:
+        return results
     rows = particle_rows(os.path.join(CASE_DIR, sc.doc["particles"]["file"]))
     for k in range(1, case.phases):
         delay = k * results[0].dt / case.phases
@@ -170,6 +174,9 @@ def measure(name, result, sc):
             s = result.series
             return (s[-1]["kinetic_energy"] + s[-1]["rotational_energy"]) / (
                 s[0]["kinetic_energy"] + s[0]["rotational_energy"])
+        if name == "median_speed":
+            speeds = sorted(math.sqrt(r["vx"] ** 2 + r["vy"] ** 2 + r["vz"] ** 2) for r in f)
+            return speeds[len(speeds) // 2]
         if name.startswith("rolling_"):
             return rolling(result, sc)[name]
     raise KeyError(f"no measurement {name} for this tool")
