@@ -413,12 +413,22 @@ def fig4_field(run, plane, letter, outdir, drawn):
         draw_bar(ax, run, run.bar_travel(), axes, clip=outline, fc="none", ls="--", alpha=1.0)
     vmax = float(speed[sel].max()) if sel.any() else 0.0
     if vmax > 0:
-        scale = vmax / (1.5 * cell)  # the longest arrow spans 1.5 cells
-        q = ax.quiver(a[sel], b[sel], va[sel], vb[sel], speed[sel], cmap="plasma",
+        # A few cells swept by the bar hold few, fast samples: scale the arrows
+        # by the 95th percentile speed (one cell long) and shorten the longer
+        # ones to 1.5 cells; the colour (log scale) keeps every true speed.
+        ref_speed = float(np.percentile(speed[sel], 95)) or vmax
+        scale = ref_speed / cell
+        length = np.minimum(speed[sel], 1.5 * ref_speed)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            shrink = np.where(speed[sel] > 0, length / speed[sel], 0.0)
+        from matplotlib.colors import LogNorm
+        vmin = max(float(speed[sel][speed[sel] > 0].min()) if (speed[sel] > 0).any() else vmax, vmax * 1e-3)
+        q = ax.quiver(a[sel], b[sel], va[sel] * shrink, vb[sel] * shrink, np.maximum(speed[sel], vmin),
+                      cmap="plasma", norm=LogNorm(vmin=vmin, vmax=vmax),
                       angles="xy", scale_units="xy", scale=scale, width=0.004, zorder=4)
-        fig.colorbar(q, ax=ax, shrink=0.7, label="mean speed (m/s)")
-        ref = 10 ** math.floor(math.log10(vmax))
-        ax.quiverkey(q, 0.78, 1.03, ref, f"{ref:.0e} m/s", labelpos="E", coordinates="axes")
+        fig.colorbar(q, ax=ax, shrink=0.7, label="mean speed (m/s), log scale")
+        ref = 10 ** math.floor(math.log10(ref_speed))
+        ax.quiverkey(q, 0.80, -0.09, ref, f"{ref:.0e} m/s", labelpos="E", coordinates="axes")
     names = "xyz"
     # Show the box up to a little above the highest cell with particles.
     top_a = min(run.box[axes[0]], float(a[sel].max()) + 3 * cell) if sel.any() else run.box[axes[0]]
