@@ -20,7 +20,10 @@ if(DEMIX_SCENARIO_TESTS)
     DEMIX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     DEMIX_BINARY="$<TARGET_FILE:demix>")
   add_dependencies(demix_scenario_tests demix)
-  gtest_discover_tests(demix_scenario_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS scenario)
+  # Small systems: one thread each (OpenMP fork/join per step would dominate,
+  # and ctest runs tests side by side).
+  gtest_discover_tests(demix_scenario_tests DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS scenario ENVIRONMENT OMP_NUM_THREADS=1)
 endif()
 
 # Further suites (validation, bad inputs, CLI) add their own CMakeLists.
