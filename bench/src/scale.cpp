@@ -12,10 +12,23 @@
 #include <omp.h>
 #include <sys/resource.h>
 
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdlib>
+#include <fstream>
 
 #include "bed.hpp"
+
+namespace {
+/// Resident memory now, bytes.
+double resident_bytes() {
+  std::ifstream f("/proc/self/statm");
+  double pages = 0, resident = 0;
+  f >> pages >> resident;
+  return resident * double(sysconf(_SC_PAGESIZE));
+}
+}  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 4) {
@@ -27,6 +40,8 @@ int main(int argc, char** argv) {
   if (argc > 4) omp_set_num_threads(std::atoi(argv[4]));
   const long warmup = argc > 5 ? std::atol(argv[5]) : 100;
   demix::Simulation sim = demix::bench::settled_simulation(tx, tz);
+  const double rss_setup = resident_bytes();
+  const demix::Simulation::Memory held0 = sim.memory();
   for (long k = 0; k < warmup; ++k)
     sim.step();
   const std::uint64_t rebuilds0 = sim.neighbors().rebuilds();
@@ -34,6 +49,7 @@ int main(int argc, char** argv) {
   for (long k = 0; k < steps; ++k)
     sim.step();
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const demix::Simulation::Memory held = sim.memory();
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
   const double n = double(sim.particles().size());
@@ -41,9 +57,12 @@ int main(int argc, char** argv) {
   fmt::print(
       "{{\"particles\": {}, \"threads\": {}, \"steps\": {}, \"seconds\": {:.4f}, "
       "\"ns_per_particle_step\": {:.2f}, \"particle_steps_per_second\": {:.4g}, "
-      "\"rebuilds\": {}, \"contacts\": {}, \"max_rss_bytes\": {:.0f}, \"bytes_per_particle\": "
-      "{:.1f}}}\n",
+      "\"rebuilds\": {}, \"contacts\": {}, \"rss_after_setup\": {:.0f}, "
+      "\"max_rss_bytes\": {:.0f}, \"rss_end\": {:.0f}, \"bytes_per_particle\": {:.1f}, "
+      "\"held_per_particle\": {{\"particles\": {:.1f}, \"lists\": {:.1f}, \"force_pass\": {:.1f}, "
+      "\"after_setup\": {:.1f}}}}}\n",
       sim.particles().size(), omp_get_max_threads(), steps, s, 1e9 * s / (n * double(steps)),
       n * double(steps) / s, sim.neighbors().rebuilds() - rebuilds0, sim.last_forces().contacts(),
-      rss, rss / n);
+      rss_setup, rss, resident_bytes(), rss / n, double(held.particles) / n, double(held.lists) / n,
+      double(held.force_pass) / n, double(held0.total()) / n);
 }

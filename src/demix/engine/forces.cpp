@@ -36,6 +36,22 @@ void ForceWorkspace::reserve_entries(std::size_t entries) {
   if (slot.size() < entries) slot.resize(std::max(entries, 2 * slot.size()));
 }
 
+std::size_t ForceWorkspace::memory_bytes() const {
+  std::size_t b = reaction.data.capacity() * sizeof(double) + slot.capacity() * 4;
+  for (const Block& k : blocks_)
+    b += (k.pair.data.capacity() + k.wall.data.capacity()) * sizeof(double) +
+         (k.pair_i.capacity() + k.pair_j.capacity() + k.pair_entry.capacity() +
+          k.wall_i.capacity() + k.wall_entry.capacity()) *
+             4;
+  return b;
+}
+
+void ForceWorkspace::release() {
+  blocks_ = {};
+  reaction = {};
+  slot = {};
+}
+
 void ForceWorkspace::ensure_threads(int n) {
   if (blocks_.size() < std::size_t(n)) blocks_.resize(std::size_t(n));
 }

@@ -111,6 +111,11 @@ class ForceWorkspace {
   /// Buffers of thread t (grown when more threads run).
   Block& block(int t) { return blocks_[std::size_t(t)]; }
   void ensure_threads(int n);
+  /// Bytes held (capacities).
+  std::size_t memory_bytes() const;
+  /// Frees every buffer (the next pass allocates them again): the step does
+  /// it before a list rebuild, so that the two peaks of memory do not add.
+  void release();
 
   /// The reactions on the second particle of the touching pairs, force (3)
   /// and torque (3), one slot per pair: the pairs of the block of rows that

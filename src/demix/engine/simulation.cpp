@@ -99,11 +99,20 @@ void Simulation::step() {
   ++steps_;
   ++steps_since_origin_;
   place_bodies();
-  if (neighbors_.needs_rebuild(std::sqrt(max_d2), walls_)) neighbors_.rebuild(particles_, walls_);
+  if (neighbors_.needs_rebuild(std::sqrt(max_d2), walls_)) {
+    // The force pass's buffers are rebuilt after the lists: freed first, so
+    // that the peaks of memory of the two do not add.
+    workspace_.release();
+    neighbors_.rebuild(particles_, walls_);
+  }
   // Forces at the predicted state, each block corrected as soon as its
   // forces are final.
   Corrector corrector{&particles_, dt, inv_dt};
   evaluate_forces({gear ? &Corrector::gear6 : &Corrector::verlet, &corrector});
+}
+
+Simulation::Memory Simulation::memory() {
+  return {particles_.memory_bytes(), neighbors_.memory_bytes(), workspace_.memory_bytes()};
 }
 
 double Simulation::mean_relative_overlap() const {

@@ -51,6 +51,13 @@ class Simulation {
   const NeighborSearch& neighbors() const { return neighbors_; }
   NeighborSearch& neighbors() { return neighbors_; }
   const SimulationConfig& config() const { return config_; }
+  /// Bytes held by the particles, the lists and the force pass's buffers.
+  struct Memory {
+    std::size_t particles = 0, lists = 0, force_pass = 0;
+    std::size_t total() const { return particles + lists + force_pass; }
+  };
+  Memory memory();
+
   /// Statistics of the last force evaluation.
   const ForceStats& last_forces() const { return stats_; }
 

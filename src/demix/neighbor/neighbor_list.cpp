@@ -47,6 +47,23 @@ Grid make_grid(const Particles& p, double cell_size) {
 
 }  // namespace
 
+namespace {
+template <class T>
+std::size_t bytes(const std::vector<T>& v) {
+  return v.capacity() * sizeof(T);
+}
+}  // namespace
+
+std::size_t NeighborSearch::memory_bytes() const {
+  std::size_t b = bytes(pairs.row_start) + bytes(pairs.partner) + bytes(pairs.spring) +
+                  bytes(pairs.col_start) + bytes(pairs.col_entry) + bytes(walls.row_start) +
+                  bytes(walls.element) + bytes(walls.spring) + bytes(x_ref_) + bytes(body_ref_) +
+                  bytes(cell_of_) + bytes(cell_start_) + bytes(order_) + bytes(fill_);
+  for (const auto& l : local_)
+    b += bytes(l);
+  return b;
+}
+
 double NeighborSearch::max_displacement2(const Particles& p, std::size_t begin,
                                          std::size_t end) const {
   if (!built_ || x_ref_.size() != p.size()) return INFINITY;
@@ -149,6 +166,7 @@ void NeighborSearch::rebuild(Particles& p, const WallSet& wall_set) {
   for (std::uint32_t i = 0; i < n; ++i)
     order_[fill_[cell_of_[i]]++] = i;
   p.permute(order_, scratch_);
+  scratch_ = {};  // memory: only while permuting
   // Cells in the new order (a cell is a function of the position, which moved
   // with its particle).
   fill_.resize(n);
@@ -236,6 +254,12 @@ void NeighborSearch::rebuild(Particles& p, const WallSet& wall_set) {
   fill_.assign(pairs.col_start.begin(), pairs.col_start.end() - 1);
   for (std::uint32_t e = 0; e < entries; ++e)
     pairs.col_entry[fill_[pairs.partner[e]]++] = e;
+
+  // Memory: the old lists and the rows' buffers are needed only while
+  // building (the peak of a rebuild is the old and the new lists together).
+  old_ = {};
+  for (auto& l : local_)
+    l = {};
 
   // 5. Reference state for the rebuild criterion.
   x_ref_ = p.x;

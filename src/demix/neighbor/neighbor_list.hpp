@@ -70,6 +70,9 @@ class NeighborSearch {
   PairList pairs;
   WallList walls;
 
+  /// Bytes held by the lists and the kept buffers (capacities).
+  std::size_t memory_bytes() const;
+
   std::uint64_t rebuilds() const { return rebuilds_; }
   void set_rebuilds(std::uint64_t n) { rebuilds_ = n; }
   const std::vector<Vec3>& reference_positions() const { return x_ref_; }
@@ -88,9 +91,11 @@ class NeighborSearch {
   std::uint64_t rebuilds_ = 0;
   std::vector<Vec3> x_ref_;     ///< positions at the last build
   std::vector<Vec3> body_ref_;  ///< body offsets at the last build
-  // Buffers of rebuild(), kept to be reused (they hold nothing a checkpoint
-  // needs): the lists of the previous build while the new ones are made,
-  // the cell sort, each thread's rows, the permutation's spare arrays.
+  // Buffers of rebuild() (they hold nothing a checkpoint needs): the lists
+  // of the previous build while the new ones are made, the cell sort, each
+  // thread's rows, the permutation's spare arrays. All but the cell sort's
+  // are freed at the end of a rebuild, so that they do not add to the peak
+  // memory of the force pass.
   struct OldLists {
     std::vector<std::uint32_t> pair_row, partner, wall_row, element;
     std::vector<Vec3> pair_spring, wall_spring;

@@ -63,6 +63,15 @@ void Particles::permute(const std::vector<std::uint32_t>& new_to_old, PermuteScr
   });
 }
 
+std::size_t Particles::memory_bytes() {
+  std::size_t bytes = 0;
+  for_each_field([&](std::string_view, auto& field) {
+    bytes +=
+        field.capacity() * sizeof(typename std::remove_reference_t<decltype(field)>::value_type);
+  });
+  return bytes;
+}
+
 void Particles::set_gear_storage(bool enabled) {
   const std::size_t n = enabled ? size() : 0;
   for (auto& d : x_deriv)

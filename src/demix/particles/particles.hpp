@@ -84,6 +84,9 @@ struct Particles {
   /// Allocates (zeroed) or frees the Gear derivative arrays.
   void set_gear_storage(bool enabled);
 
+  /// Bytes held by the arrays (their capacity).
+  std::size_t memory_bytes();
+
   /// Indices sorted by id: the order in which particles are written out.
   std::vector<std::uint32_t> order_by_id() const;
 

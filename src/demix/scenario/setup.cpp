@@ -248,10 +248,23 @@ Derived derive(const Scenario& sc, const Particles& p) {
   if (std::abs(double(d.steps) * d.dt - sc.simulation.duration) > 1e-9 * sc.simulation.duration)
     d.steps = std::uint64_t(std::ceil(sc.simulation.duration / d.dt));
 
-  // Memory: the particle fields, plus neighbour entries (about 8 per particle
-  // in a packed bed with the default skin, 84 bytes each) and wall entries.
-  const std::size_t per_particle = 8 + 4 * 8 + 5 * 24 + 8 * 24 + 24 + 12;
-  d.memory_bytes = p.size() * (per_particle + 8 * 84 + 2 * 28);
+  // Memory at its peak (the force pass; a list rebuild frees the force
+  // pass's buffers first and needs less), as measured by
+  // bench/demix_bench_scale: the particle fields (id, 4 doubles, 5 vectors,
+  // 8 Gear derivatives), the reference positions and cell sort of the lists
+  // (36 bytes), their row offsets (12), wall entries (about 16), and per pair
+  // entry 32 bytes of list (partner, spring, transpose) and 52 of force pass
+  // (reaction slot, slot index). A packed bed has 2.3 entries per particle
+  // without skin; the skin s adds the shell of width s around the mean
+  // radius: 2.3 (1 + s / 2 r)^3 (2.8 for the paper's 1 mm, 3.4 for 3 mm).
+  // The process itself takes about 5 MB.
+  double mean_r = 0.0;
+  for (double r : p.radius)
+    mean_r += r / double(p.size());
+  const double entries = 2.3 * std::pow(1.0 + sc.neighbor.skin / (2.0 * mean_r), 3);
+  const double fields = 8 + 4 * 8 + 5 * 24 + (gear ? 8 * 24 : 0);
+  const double per_particle = fields + 36 + 12 + 16 + entries * (32 + 52);
+  d.memory_bytes = std::size_t(double(p.size()) * per_particle) + (std::size_t(5) << 20);
   return d;
 }
 
