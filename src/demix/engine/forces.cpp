@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "demix/engine/flush_denormals.hpp"
 #include "demix/integrate/integrators.hpp"
 
 namespace demix {
@@ -349,6 +350,7 @@ ForceStats compute(const Law& law, Particles& p, NeighborSearch& nb, const WallS
 
 #pragma omp parallel reduction(+ : pair_contacts, wall_contacts) reduction(max : max_rel)
   {
+    const FlushDenormals ftz;
     Block& b = ws.block(omp_get_thread_num());
 #pragma omp for schedule(static)
     for (std::uint32_t blk = 0; blk < blocks; ++blk) {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "demix/engine/flush_denormals.hpp"
+
 namespace demix {
 
 Simulation::Simulation(Particles particles, WallSet walls, SimulationConfig config)
@@ -85,16 +87,20 @@ void Simulation::step() {
   // Predict, and measure how far the particles moved since the last list
   // build in the same pass (while the positions are in cache).
   double max_d2 = n ? 0.0 : INFINITY;
-#pragma omp parallel for schedule(static) reduction(max : max_d2)
-  for (std::size_t c = 0; c < chunks; ++c) {
-    const std::size_t b = c * kChunk, e = std::min(n, b + kChunk);
-    if (gear) {
-      gear6::predict_range(particles_, b, e, dt, inv_dt);
-    } else {
-      for (std::size_t i = b; i < e; ++i)
-        verlet::first_half(particles_, i, dt);
+#pragma omp parallel reduction(max : max_d2)
+  {
+    const FlushDenormals ftz;
+#pragma omp for schedule(static)
+    for (std::size_t c = 0; c < chunks; ++c) {
+      const std::size_t b = c * kChunk, e = std::min(n, b + kChunk);
+      if (gear) {
+        gear6::predict_range(particles_, b, e, dt, inv_dt);
+      } else {
+        for (std::size_t i = b; i < e; ++i)
+          verlet::first_half(particles_, i, dt);
+      }
+      max_d2 = std::max(max_d2, neighbors_.max_displacement2(particles_, b, e));
     }
-    max_d2 = std::max(max_d2, neighbors_.max_displacement2(particles_, b, e));
   }
   ++steps_;
   ++steps_since_origin_;

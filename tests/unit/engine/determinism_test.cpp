@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <xmmintrin.h>
+
 #include <cstring>
 
 #include "demix/io/particle_csv.hpp"
@@ -63,6 +65,16 @@ TEST(Determinism, Gear6SameBitsForOneTwoThreeThreads) {
 TEST(Determinism, VerletSameBitsForOneTwoThreeThreads) {
   expect_identical_across_threads(IntegratorKind::kVerlet);
 }
+
+#if defined(__x86_64__)
+TEST(Determinism, StepLeavesTheFloatingPointModeAlone) {
+  const unsigned before = _mm_getcsr();
+  Simulation sim(test::busy_particles(), test::busy_walls(), test::busy_config());
+  for (int k = 0; k < 3; ++k)
+    sim.step();
+  EXPECT_EQ(_mm_getcsr(), before);
+}
+#endif
 
 }  // namespace
 }  // namespace demix
