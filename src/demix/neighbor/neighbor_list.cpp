@@ -200,11 +200,10 @@ void NeighborSearch::rebuild(Particles& p, const WallSet& wall_set) {
 
   pairs.row_start.assign(n + 1, 0);
   walls.row_start.assign(n + 1, 0);
+  local_.resize(std::size_t(omp_get_max_threads()));
 #pragma omp parallel
   {
     const int threads = omp_get_num_threads(), t = omp_get_thread_num();
-#pragma omp single
-    local_.resize(std::size_t(threads));
     std::vector<std::uint32_t>& mine = local_[std::size_t(t)];
     const auto [b, e] = share(n, t, threads);
     mine.clear();

@@ -4,6 +4,8 @@
 #include <numbers>
 #include <numeric>
 
+#include <omp.h>
+
 namespace demix {
 
 void Particles::add(std::int64_t id_, double radius_, double density, const Vec3& x_,
@@ -39,28 +41,39 @@ void Particles::permute(const std::vector<std::uint32_t>& new_to_old) {
 }
 
 void Particles::permute(const std::vector<std::uint32_t>& new_to_old, PermuteScratch& scratch) {
-  const std::size_t n = new_to_old.size();
-  const auto spare = [&](auto& field) -> auto& {
-    using T = typename std::remove_reference_t<decltype(field)>::value_type;
-    if constexpr (std::is_same_v<T, std::int64_t>)
-      return scratch.i64;
-    else if constexpr (std::is_same_v<T, double>)
-      return scratch.f64;
-    else
-      return scratch.v3;
-  };
-#pragma omp parallel
+  // The non-empty fields, by element type.
+  std::vector<std::vector<std::int64_t>*> i64;
+  std::vector<std::vector<double>*> f64;
+  std::vector<std::vector<Vec3>*> v3;
   for_each_field([&](std::string_view, auto& field) {
-    if (field.empty()) return;  // the same test on every thread
-    auto& out = spare(field);
-#pragma omp single
-    out.resize(n);
-#pragma omp for schedule(static)
-    for (std::size_t k = 0; k < n; ++k)
-      out[k] = field[new_to_old[k]];
-#pragma omp single
-    field.swap(out);
+    using T = typename std::remove_reference_t<decltype(field)>::value_type;
+    if (field.empty()) return;
+    if constexpr (std::is_same_v<T, std::int64_t>)
+      i64.push_back(&field);
+    else if constexpr (std::is_same_v<T, double>)
+      f64.push_back(&field);
+    else
+      v3.push_back(&field);
   });
+  const std::size_t n = new_to_old.size();
+  const auto reorder = [&](auto& field, auto& spare) {
+    spare.resize(n);
+    for (std::size_t k = 0; k < n; ++k)
+      spare[k] = field[new_to_old[k]];
+    field.swap(spare);  // the spare now holds the old order, for the next field
+  };
+  const std::size_t fields = i64.size() + f64.size() + v3.size();
+  scratch.threads.resize(std::size_t(omp_get_max_threads()));
+#pragma omp parallel for schedule(dynamic, 1)
+  for (std::size_t f = 0; f < fields; ++f) {
+    PermuteScratch::Spares& s = scratch.threads[std::size_t(omp_get_thread_num())];
+    if (f < v3.size())
+      reorder(*v3[f], s.v3);
+    else if (f < v3.size() + f64.size())
+      reorder(*f64[f - v3.size()], s.f64);
+    else
+      reorder(*i64[f - v3.size() - f64.size()], s.i64);
+  }
 }
 
 std::size_t Particles::memory_bytes() {

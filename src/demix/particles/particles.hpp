@@ -70,15 +70,19 @@ struct Particles {
   /// Reorders all arrays: element k of the result is old element new_to_old[k].
   void permute(const std::vector<std::uint32_t>& new_to_old);
 
-  /// Buffers for permute(): one spare array per element type, swapped with
-  /// each field in turn, so that repeated reorderings do not allocate.
+  /// Buffers for permute(): for each thread one spare array per element
+  /// type, swapped with each field that thread reorders.
   struct PermuteScratch {
-    std::vector<std::int64_t> i64;
-    std::vector<double> f64;
-    std::vector<Vec3> v3;
+    struct Spares {
+      std::vector<std::int64_t> i64;
+      std::vector<double> f64;
+      std::vector<Vec3> v3;
+    };
+    std::vector<Spares> threads;
   };
-  /// permute() with the copies spread over the OpenMP threads (call it from
-  /// serial code) and no allocation once the scratch has grown.
+  /// permute() with the fields spread over the OpenMP threads, one field per
+  /// thread at a time (call it from serial code): one synchronisation in
+  /// all, and no allocation once the scratch has grown.
   void permute(const std::vector<std::uint32_t>& new_to_old, PermuteScratch& scratch);
 
   /// Allocates (zeroed) or frees the Gear derivative arrays.
