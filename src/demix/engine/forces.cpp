@@ -113,16 +113,10 @@ constexpr std::uint32_t kRowsPerBlock = 64;
 /// same operations in the same order, so the same pairs and values): the
 /// entries of the block are taken in runs of eight whatever their rows, the
 /// touching ones compressed into the lists.
-std::size_t list_touching_pairs_avx512(const Particles& p, PairList& pl, std::uint32_t i0,
-                                       std::uint32_t i1, Block& b, std::uint32_t* slot,
-                                       std::uint32_t zero_slot) {
+std::size_t list_touching_pairs_avx512(const Particles& p, PairList& pl, const std::uint32_t* rows,
+                                       std::uint32_t i0, std::uint32_t i1, Block& b,
+                                       std::uint32_t* slot, std::uint32_t zero_slot) {
   const std::uint32_t e0 = pl.row_start[i0], e1 = pl.row_start[i1];
-  // The first particle of each entry, in b.pair_i for now (overwritten by
-  // the compressed list, which never runs ahead of the entry being read).
-  std::uint32_t* owner = b.pair_i.data();
-  for (std::uint32_t i = i0; i < i1; ++i)
-    for (std::uint32_t e = pl.row_start[i]; e < pl.row_start[i + 1]; ++e)
-      owner[e - e0] = i;
   const double* x = components(p.x);
   const double* r = p.radius.data();
   double* spring = components(pl.spring);
@@ -147,7 +141,7 @@ std::size_t list_touching_pairs_avx512(const Particles& p, PairList& pl, std::ui
     const std::uint32_t left = e1 - e;
     const __mmask8 m = left >= 8 ? __mmask8(0xff) : __mmask8((1u << left) - 1u);
     const __m256i jv = _mm256_maskz_loadu_epi32(m, pl.partner.data() + e);
-    const __m256i iv = _mm256_maskz_loadu_epi32(m, owner + (e - e0));
+    const __m256i iv = _mm256_maskz_loadu_epi32(m, rows + e);
     const __m256i j3 = _mm256_add_epi32(_mm256_add_epi32(jv, jv), jv);
     const __m256i i3 = _mm256_add_epi32(_mm256_add_epi32(iv, iv), iv);
     const auto gather = [&](__m256i idx, const double* base) {
@@ -191,11 +185,12 @@ std::size_t list_touching_pairs_avx512(const Particles& p, PairList& pl, std::ui
 #endif
 
 [[gnu::noinline]] std::size_t list_touching_pairs(const Particles& p, PairList& pl,
+                                                  [[maybe_unused]] const std::uint32_t* rows,
                                                   std::uint32_t i0, std::uint32_t i1, Block& b,
                                                   std::uint32_t* slot, std::uint32_t zero_slot) {
   b.reserve_pairs(pl.row_start[i1] - pl.row_start[i0] + 8);
 #if defined(__AVX512F__) && defined(__AVX512VL__) && defined(__BMI2__)
-  return list_touching_pairs_avx512(p, pl, i0, i1, b, slot, zero_slot);
+  return list_touching_pairs_avx512(p, pl, rows, i0, i1, b, slot, zero_slot);
 #else
   return list_touching_pairs_scalar(p, pl, i0, i1, b, slot, zero_slot);
 #endif
@@ -356,7 +351,8 @@ ForceStats compute(const Law& law, Particles& p, NeighborSearch& nb, const WallS
     for (std::uint32_t blk = 0; blk < blocks; ++blk) {
       const std::uint32_t i0 = blk * kRowsPerBlock, i1 = std::min(n, i0 + kRowsPerBlock);
       const std::uint32_t e0 = pl.row_start[i0];
-      const std::size_t nc = list_touching_pairs(p, pl, i0, i1, b, slot, entries);
+      const std::size_t nc =
+          list_touching_pairs(p, pl, nb.entry_rows().data(), i0, i1, b, slot, entries);
       pair_kernel(law, nc, dt, components(p.v), components(p.w), p.mass.data(), b.pair_i.data(),
                   b.pair_j.data(), b.pair.data.data(), b.pair.capacity, rc.column(0) + e0,
                   rc.column(3) + e0, rc.capacity);
@@ -366,25 +362,25 @@ ForceStats compute(const Law& law, Particles& p, NeighborSearch& nb, const WallS
       pair_contacts += nc;
       wall_contacts += nw;
 
-      // Each row sums its own pairs in ascending order, then its walls.
+      // Each row sums its own pairs in ascending order, then its walls: added
+      // in list order straight into the row's sums (no loop per row whose
+      // length the branch predictor would have to guess).
+      for (std::uint32_t i = i0; i < i1; ++i)
+        p.force[i] = p.torque[i] = Vec3{};
       const auto pc = [&](std::size_t k) { return b.pair.column(k); };
+      for (std::size_t c = 0; c < nc; ++c) {
+        const std::uint32_t i = b.pair_i[c];
+        p.force[i] += Vec3{pc(9)[c], pc(10)[c], pc(11)[c]};
+        p.torque[i] -= Vec3{pc(12)[c], pc(13)[c], pc(14)[c]};
+        pl.spring[b.pair_entry[c]] = Vec3{pc(15)[c], pc(16)[c], pc(17)[c]};
+        max_rel = std::max(max_rel, pc(18)[c]);
+      }
       const auto wc = [&](std::size_t k) { return b.wall.column(k); };
-      std::size_t c = 0, q = 0;
-      for (std::uint32_t i = i0; i < i1; ++i) {
-        Vec3 fi{}, ti{};
-        for (; c < nc && b.pair_i[c] == i; ++c) {
-          fi += Vec3{pc(9)[c], pc(10)[c], pc(11)[c]};
-          ti -= Vec3{pc(12)[c], pc(13)[c], pc(14)[c]};
-          pl.spring[b.pair_entry[c]] = Vec3{pc(15)[c], pc(16)[c], pc(17)[c]};
-          max_rel = std::max(max_rel, pc(18)[c]);
-        }
-        for (; q < nw && b.wall_i[q] == i; ++q) {
-          fi += Vec3{wc(10)[q], wc(11)[q], wc(12)[q]};
-          ti -= Vec3{wc(13)[q], wc(14)[q], wc(15)[q]};
-          wl.spring[b.wall_entry[q]] = Vec3{wc(16)[q], wc(17)[q], wc(18)[q]};
-        }
-        p.force[i] = fi;
-        p.torque[i] = ti;
+      for (std::size_t q = 0; q < nw; ++q) {
+        const std::uint32_t i = b.wall_i[q];
+        p.force[i] += Vec3{wc(10)[q], wc(11)[q], wc(12)[q]};
+        p.torque[i] -= Vec3{wc(13)[q], wc(14)[q], wc(15)[q]};
+        wl.spring[b.wall_entry[q]] = Vec3{wc(16)[q], wc(17)[q], wc(18)[q]};
       }
     }
 
@@ -395,16 +391,16 @@ ForceStats compute(const Law& law, Particles& p, NeighborSearch& nb, const WallS
 #pragma omp for schedule(static)
     for (std::uint32_t blk = 0; blk < blocks; ++blk) {
       const std::uint32_t j0 = blk * kRowsPerBlock, j1 = std::min(n, j0 + kRowsPerBlock);
-      for (std::uint32_t j = j0; j < j1; ++j) {
-        Vec3 f = p.force[j], t = p.torque[j];
-        for (std::uint32_t c = pl.col_start[j]; c < pl.col_start[j + 1]; ++c) {
-          const std::uint32_t k = slot[pl.col_entry[c]];
-          f += Vec3{rfx[k], rfy[k], rfz[k]};
-          t += Vec3{rtx[k], rty[k], rtz[k]};
-        }
-        p.force[j] = f + p.mass[j] * gravity;
-        p.torque[j] = t;
+      // The block's transposed entries in order: particle by particle, each
+      // particle's in ascending entry.
+      for (std::uint32_t c = pl.col_start[j0]; c < pl.col_start[j1]; ++c) {
+        const std::uint32_t e = pl.col_entry[c];
+        const std::uint32_t j = pl.partner[e], k = slot[e];
+        p.force[j] += Vec3{rfx[k], rfy[k], rfz[k]};
+        p.torque[j] += Vec3{rtx[k], rty[k], rtz[k]};
       }
+      for (std::uint32_t j = j0; j < j1; ++j)
+        p.force[j] = p.force[j] + p.mass[j] * gravity;
       done(j0, j1);
     }
   }

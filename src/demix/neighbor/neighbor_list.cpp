@@ -56,12 +56,22 @@ std::size_t bytes(const std::vector<T>& v) {
 
 std::size_t NeighborSearch::memory_bytes() const {
   std::size_t b = bytes(pairs.row_start) + bytes(pairs.partner) + bytes(pairs.spring) +
-                  bytes(pairs.col_start) + bytes(pairs.col_entry) + bytes(walls.row_start) +
-                  bytes(walls.element) + bytes(walls.spring) + bytes(x_ref_) + bytes(body_ref_) +
-                  bytes(cell_of_) + bytes(cell_start_) + bytes(order_) + bytes(fill_);
+                  bytes(entry_row_) + bytes(pairs.col_start) + bytes(pairs.col_entry) +
+                  bytes(walls.row_start) + bytes(walls.element) + bytes(walls.spring) +
+                  bytes(x_ref_) + bytes(body_ref_) + bytes(cell_of_) + bytes(cell_start_) +
+                  bytes(order_) + bytes(fill_);
   for (const auto& l : local_)
     b += bytes(l);
   return b;
+}
+
+void NeighborSearch::index_entry_rows() {
+  const std::size_t n = pairs.row_start.empty() ? 0 : pairs.row_start.size() - 1;
+  entry_row_.resize(pairs.partner.size());
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t e = pairs.row_start[i]; e < pairs.row_start[i + 1]; ++e)
+      entry_row_[e] = std::uint32_t(i);
 }
 
 double NeighborSearch::max_displacement2(const Particles& p, std::size_t begin,
@@ -259,6 +269,8 @@ void NeighborSearch::rebuild(Particles& p, const WallSet& wall_set) {
   old_ = {};
   for (auto& l : local_)
     l = {};
+
+  index_entry_rows();
 
   // 5. Reference state for the rebuild criterion.
   x_ref_ = p.x;

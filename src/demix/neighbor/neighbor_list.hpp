@@ -78,17 +78,26 @@ class NeighborSearch {
   const std::vector<Vec3>& reference_positions() const { return x_ref_; }
   const std::vector<Vec3>& reference_body_offsets() const { return body_ref_; }
   /// Restores the reference state of a checkpoint (lists are restored directly).
+  /// Call it after assigning `pairs` and `walls` directly: it also rebuilds
+  /// what is derived from the lists (entry_rows()).
   void set_reference(std::vector<Vec3> x_ref, std::vector<Vec3> body_ref) {
     x_ref_ = std::move(x_ref);
     body_ref_ = std::move(body_ref);
     built_ = true;
+    index_entry_rows();
   }
   bool built() const { return built_; }
+
+  /// The row (first particle) of each pair entry: derived from
+  /// pairs.row_start, kept for the force pass.
+  const std::vector<std::uint32_t>& entry_rows() const { return entry_row_; }
 
  private:
   double skin_;
   bool built_ = false;
   std::uint64_t rebuilds_ = 0;
+  void index_entry_rows();
+  std::vector<std::uint32_t> entry_row_;
   std::vector<Vec3> x_ref_;     ///< positions at the last build
   std::vector<Vec3> body_ref_;  ///< body offsets at the last build
   // Buffers of rebuild() (they hold nothing a checkpoint needs): the lists
