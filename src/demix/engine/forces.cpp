@@ -262,7 +262,7 @@ template <class Law>
 /// springs of the candidates that do not touch. Returns the count.
 [[gnu::noinline]] std::size_t list_wall_contacts(const Particles& p, WallList& wl,
                                                  const WallSet& walls, std::uint32_t i0,
-                                                 std::uint32_t i1, Block& b, double& max_rel) {
+                                                 std::uint32_t i1, Block& b) {
   b.reserve_walls(wl.row_start[i1] - wl.row_start[i0]);
   std::size_t nw = 0;
   for (std::uint32_t i = i0; i < i1; ++i) {
@@ -279,7 +279,6 @@ template <class Law>
           for (std::size_t q = 0; q < 10; ++q)
             b.wall.column(q)[nw] = g[q];
           b.wall_i[nw] = i, b.wall_entry[nw] = k;
-          max_rel = std::max(max_rel, h / p.radius[i]);
           ++nw;
         });
   }
@@ -302,6 +301,7 @@ template <class Law>
   double* __restrict fx = col(10), * __restrict fy = col(11), * __restrict fz = col(12);
   double* __restrict ax = col(13), * __restrict ay = col(14), * __restrict az = col(15);
   double* __restrict ox = col(16), * __restrict oy = col(17), * __restrict oz = col(18);
+  double* __restrict ratio = col(19);
 #pragma GCC ivdep
   for (std::size_t c = 0; c < nw; ++c) {
     const std::size_t i = bi[c];
@@ -323,6 +323,7 @@ template <class Law>
     fx[c] = cf.force.x, fy[c] = cf.force.y, fz[c] = cf.force.z;
     ax[c] = a.x, ay[c] = a.y, az[c] = a.z;
     ox[c] = sp.x, oy[c] = sp.y, oz[c] = sp.z;
+    ratio[c] = h / ri;
   }
 }
 
@@ -356,7 +357,7 @@ ForceStats compute(const Law& law, Particles& p, NeighborSearch& nb, const WallS
       pair_kernel(law, nc, dt, components(p.v), components(p.w), p.mass.data(), b.pair_i.data(),
                   b.pair_j.data(), b.pair.data.data(), b.pair.capacity, rc.column(0) + e0,
                   rc.column(3) + e0, rc.capacity);
-      const std::size_t nw = list_wall_contacts(p, wl, walls, i0, i1, b, max_rel);
+      const std::size_t nw = list_wall_contacts(p, wl, walls, i0, i1, b);
       wall_kernel(law, nw, dt, components(p.v), components(p.w), p.radius.data(), p.mass.data(),
                   b.wall_i.data(), b.wall.data.data(), b.wall.capacity);
       pair_contacts += nc;
@@ -381,6 +382,7 @@ ForceStats compute(const Law& law, Particles& p, NeighborSearch& nb, const WallS
         p.force[i] += Vec3{wc(10)[q], wc(11)[q], wc(12)[q]};
         p.torque[i] -= Vec3{wc(13)[q], wc(14)[q], wc(15)[q]};
         wl.spring[b.wall_entry[q]] = Vec3{wc(16)[q], wc(17)[q], wc(18)[q]};
+        max_rel = std::max(max_rel, wc(19)[q]);
       }
     }
 
