@@ -62,9 +62,7 @@ namespace {
 using contact::ContactState;
 using Block = ForceWorkspace::Block;
 
-/// Rows per block of the pair pass: a block's contacts and their results
-/// stay in the L1 cache.
-constexpr std::uint32_t kRowsPerBlock = 64;
+constexpr std::uint32_t kRowsPerBlock = kParticlesPerBlock;
 
 /// Lists the touching pairs of rows [i0, i1) in b (ascending entry) with
 /// their geometry (x_i - x_j, its square, the radii) and springs, gives each

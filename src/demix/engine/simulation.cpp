@@ -58,8 +58,8 @@ void Simulation::evaluate_forces(ForcesDone done) {
 
 namespace {
 
-/// Particles per chunk of the predictor loop.
-constexpr std::size_t kChunk = 256;
+/// Particles per chunk of the predictor loop: the force pass's blocks.
+constexpr std::size_t kChunk = kParticlesPerBlock;
 
 /// The corrector, run by the force pass on each block as its forces are done.
 struct Corrector {

@@ -126,12 +126,16 @@ Vec3 old_wall_spring(const std::vector<std::uint32_t>& row_start,
   return Vec3{};
 }
 
-/// Thread t's share [begin, end) of n rows.
+/// Thread t's share [begin, end) of n rows: whole blocks of the force pass,
+/// split as a static OpenMP schedule splits them (the first threads take one
+/// more), so that the thread builds the rows it will then evaluate.
 std::pair<std::uint32_t, std::uint32_t> share(std::uint32_t n, int t, int threads) {
-  const auto at = [&](int k) {
-    return std::uint32_t(std::uint64_t(n) * std::uint64_t(k) / std::uint64_t(threads));
+  const std::uint32_t blocks = (n + kParticlesPerBlock - 1) / kParticlesPerBlock;
+  const std::uint32_t q = blocks / std::uint32_t(threads), r = blocks % std::uint32_t(threads);
+  const auto at = [&](std::uint32_t k) {
+    return std::min(n, (k * q + std::min(k, r)) * kParticlesPerBlock);
   };
-  return {at(t), at(t + 1)};
+  return {at(std::uint32_t(t)), at(std::uint32_t(t) + 1)};
 }
 
 }  // namespace
