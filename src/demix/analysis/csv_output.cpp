@@ -41,7 +41,7 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
   }
 }
 
-void write_velocity_field_csv(const VelocityFieldAccumulator& acc, Plane plane,
+void write_velocity_field_csv(const VelocityFieldAccumulator& acc, FieldPlane plane,
                               const std::filesystem::path& path) {
   static constexpr const char* kAxis[3] = {"x", "y", "z"};
   const auto axes = plane_axes(plane);
@@ -61,9 +61,9 @@ void write_velocity_field_csv(const VelocityFieldAccumulator& acc, Plane plane,
 
 void write_velocity_fields_csv(const VelocityFieldAccumulator& acc,
                                const std::filesystem::path& dir) {
-  write_velocity_field_csv(acc, Plane::kXY, dir / "velocity_field_xy.csv");
-  write_velocity_field_csv(acc, Plane::kXZ, dir / "velocity_field_xz.csv");
-  write_velocity_field_csv(acc, Plane::kYZ, dir / "velocity_field_yz.csv");
+  write_velocity_field_csv(acc, FieldPlane::kXY, dir / "velocity_field_xy.csv");
+  write_velocity_field_csv(acc, FieldPlane::kXZ, dir / "velocity_field_xz.csv");
+  write_velocity_field_csv(acc, FieldPlane::kYZ, dir / "velocity_field_yz.csv");
 }
 
 void write_trajectories_csv(const TrajectoryRecorder& rec, const std::filesystem::path& path) {

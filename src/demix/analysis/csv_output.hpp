@@ -20,7 +20,7 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
 /// `x,y,vx,vy,count`), one row per cell, the first axis varying slowest. Cell
 /// centres in m, mean velocities in m/s (0 for an empty cell), count = number of
 /// particle-samples in the cell.
-void write_velocity_field_csv(const VelocityFieldAccumulator& acc, Plane plane,
+void write_velocity_field_csv(const VelocityFieldAccumulator& acc, FieldPlane plane,
                               const std::filesystem::path& path);
 
 /// The three planes into `dir`: velocity_field_xy.csv, velocity_field_xz.csv,

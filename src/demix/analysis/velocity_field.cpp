@@ -29,7 +29,7 @@ VelocityFieldAccumulator::VelocityFieldAccumulator(const Vec3& box_size, double 
     n[k] = static_cast<std::size_t>(std::max(1.0, cells));
   }
   for (int p = 0; p < 3; ++p) {
-    const auto axes = plane_axes(static_cast<Plane>(p));
+    const auto axes = plane_axes(static_cast<FieldPlane>(p));
     PlaneField& f = plane[p];
     f.n_a = n[axes[0]];
     f.n_b = n[axes[1]];
@@ -56,7 +56,7 @@ void VelocityFieldAccumulator::add(std::span<const Vec3> x, std::span<const Vec3
     }
     if (!inside) continue;
     for (int p = 0; p < 3; ++p) {
-      const auto axes = plane_axes(static_cast<Plane>(p));
+      const auto axes = plane_axes(static_cast<FieldPlane>(p));
       PlaneField& f = plane[p];
       const std::size_t k = f.index(c[axes[0]], c[axes[1]]);
       f.sum_a[k] += v[i][axes[0]];

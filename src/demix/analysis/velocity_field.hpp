@@ -14,14 +14,14 @@
 
 namespace demix {
 
-enum class Plane { kXY = 0, kXZ = 1, kYZ = 2 };
+enum class FieldPlane { kXY = 0, kXZ = 1, kYZ = 2 };
 
 /// The two axes (0 = x, 1 = y, 2 = z) spanning a plane, in order.
-constexpr std::array<int, 2> plane_axes(Plane p) {
+constexpr std::array<int, 2> plane_axes(FieldPlane p) {
   switch (p) {
-    case Plane::kXY:
+    case FieldPlane::kXY:
       return {0, 1};
-    case Plane::kXZ:
+    case FieldPlane::kXZ:
       return {0, 2};
     default:
       return {1, 2};
@@ -51,7 +51,7 @@ struct VelocityFieldAccumulator {
   Vec3 box{};
   double cell = 0.01;               ///< m
   std::array<std::size_t, 3> n{};   ///< cells along x, y, z
-  std::array<PlaneField, 3> plane;  ///< indexed by Plane
+  std::array<PlaneField, 3> plane;  ///< indexed by FieldPlane
   std::uint64_t samples = 0;
 
   VelocityFieldAccumulator() = default;
@@ -61,7 +61,7 @@ struct VelocityFieldAccumulator {
   /// Adds one sample (positions in m, velocities in m/s, same length).
   void add(std::span<const Vec3> x, std::span<const Vec3> v);
 
-  const PlaneField& field(Plane p) const { return plane[static_cast<int>(p)]; }
+  const PlaneField& field(FieldPlane p) const { return plane[static_cast<int>(p)]; }
   /// Centre of cell k along any axis, m (cells start at the origin).
   double cell_centre(std::size_t k) const { return (static_cast<double>(k) + 0.5) * cell; }
 };

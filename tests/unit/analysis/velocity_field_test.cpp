@@ -19,10 +19,10 @@ TEST(VelocityField, GridOfTheBox) {
   EXPECT_EQ(acc.n[0], 20u);  // 0.2 / 0.01 = 20.000000000000004 is still 20 cells
   EXPECT_EQ(acc.n[1], 40u);
   EXPECT_EQ(acc.n[2], 20u);
-  EXPECT_EQ(acc.field(Plane::kXY).n_a, 20u);
-  EXPECT_EQ(acc.field(Plane::kXY).n_b, 40u);
-  EXPECT_EQ(acc.field(Plane::kXZ).n_b, 20u);
-  EXPECT_EQ(acc.field(Plane::kYZ).n_a, 40u);
+  EXPECT_EQ(acc.field(FieldPlane::kXY).n_a, 20u);
+  EXPECT_EQ(acc.field(FieldPlane::kXY).n_b, 40u);
+  EXPECT_EQ(acc.field(FieldPlane::kXZ).n_b, 20u);
+  EXPECT_EQ(acc.field(FieldPlane::kYZ).n_a, 40u);
   EXPECT_EQ(VelocityFieldAccumulator({0.205, 0.4, 0.2}, 0.01).n[0], 21u);  // last cell cut
   EXPECT_DOUBLE_EQ(acc.cell_centre(3), 0.035);
   EXPECT_THROW(VelocityFieldAccumulator({0.2, 0, 0.2}, 0.01), std::invalid_argument);
@@ -65,7 +65,7 @@ TEST(VelocityField, LinearFlowAveragesToItsValueAtTheCellCentre) {
   EXPECT_EQ(acc.samples, 2u);
   const double vmax = 2 * (w * 0.2 + std::abs(e) * 0.1);
   const double tol = 1e-12 * vmax;
-  for (const Plane plane : {Plane::kXY, Plane::kXZ, Plane::kYZ}) {
+  for (const FieldPlane plane : {FieldPlane::kXY, FieldPlane::kXZ, FieldPlane::kYZ}) {
     const auto ax = plane_axes(plane);
     const int transverse = 3 - ax[0] - ax[1];
     const PlaneField& f = acc.field(plane);
@@ -92,7 +92,7 @@ TEST(VelocityField, OutsideParticlesAreIgnoredAndEmptyCellsAreZero) {
                                {0.015, 0.025, 0.035}};
   const std::vector<Vec3> v = {{9, 9, 9}, {9, 9, 9}, {1, 2, 3}, {4, 5, 6}};
   acc.add(x, v);
-  const PlaneField& xy = acc.field(Plane::kXY);
+  const PlaneField& xy = acc.field(FieldPlane::kXY);
   std::uint64_t total = 0;
   for (const auto c : xy.count)
     total += c;
@@ -100,7 +100,7 @@ TEST(VelocityField, OutsideParticlesAreIgnoredAndEmptyCellsAreZero) {
   EXPECT_EQ(xy.count[xy.index(19, 39)], 1u);
   EXPECT_EQ(xy.mean(19, 39)[1], 2.0);
   EXPECT_EQ(xy.mean(1, 2)[0], 4.0);
-  EXPECT_EQ(acc.field(Plane::kYZ).mean(2, 3)[1], 6.0);
+  EXPECT_EQ(acc.field(FieldPlane::kYZ).mean(2, 3)[1], 6.0);
   EXPECT_EQ(xy.mean(5, 5)[0], 0.0);  // empty
   EXPECT_EQ(xy.mean(5, 5)[1], 0.0);
   EXPECT_THROW(acc.add(x, std::span(v).first(2)), std::invalid_argument);
