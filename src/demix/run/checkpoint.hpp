@@ -1,0 +1,139 @@
+// Checkpoints: everything a run needs to continue exactly where it stopped, in
+// one binary file of the run folder (checkpoint.bin), so that a run killed at
+// any moment and resumed (`demix resume DIR`) gives bit-identical outputs.
+//
+// What a checkpoint holds:
+//   - how the scenario was given (its TOML text, name, folder and --set
+//     overrides), so that resume reads the very same scenario, and a
+//     fingerprint of the derived values (dt, stiffness, ...) to refuse a resume
+//     whose particle file changed since;
+//   - the runner's progress and accumulators (RunProgress);
+//   - the simulation: every Particles field (Particles::for_each_field), the
+//     neighbour lists with their tangential springs and reference positions,
+//     the rebuild counter and the clock (steps, time origin, frozen bodies);
+//   - the paper analysis' accumulators (PaperAnalysisState), when analysis runs.
+// No random generator runs after set-up (placement and the trajectory pick are
+// done before t = 0), so there is no generator state to keep.
+//
+// File format (version kCheckpointVersion), native byte order:
+//   magic "DEMIXCKP" (8 bytes) | u32 format version | u32 byte-order mark
+//   0x01020304 | u64 payload length | u64 FNV-1a 64 of the payload | payload
+// The payload is a sequence of sections (u64-length-prefixed tag, u64 length,
+// bytes): "meta", "run", "simulation" and optionally "analysis". A file that
+// is short, foreign, of another version or byte order, or whose checksum or
+// structure does not match is refused with an InputError naming the file.
+//
+// Written with write_file_atomically (temporary name, fsync, rename, fsync of
+// the folder): the previous checkpoint stays intact until the new one is
+// complete on disk.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "demix/analysis/paper_analysis.hpp"
+#include "demix/engine/simulation.hpp"
+#include "demix/scenario/scenario.hpp"
+
+namespace demix {
+
+inline constexpr std::uint32_t kCheckpointVersion = 1;
+inline constexpr const char* kCheckpointFile = "checkpoint.bin";
+
+/// How the scenario of a run was given: enough to read it again, exactly.
+struct ScenarioSource {
+  std::string name;                    ///< the file as given on the command line (messages)
+  std::string base_dir;                ///< folder that relative paths resolve against
+  std::string text;                    ///< the TOML text as read at the start of the run
+  std::vector<std::string> overrides;  ///< --set section.key=value, in order
+
+  /// Reads the scenario from this source (as read_scenario_file would).
+  Scenario read() const;
+};
+
+/// Reads a scenario file's text, as read_scenario_file does (same checks and
+/// messages), keeping what a checkpoint needs to read it again.
+ScenarioSource load_scenario_source(const std::string& path,
+                                    const std::vector<std::string>& overrides = {});
+
+/// The runner's own progress and accumulators. Plain data.
+struct RunProgress {
+  enum class Phase : std::uint8_t { kPreparation = 0, kProduction = 1 };
+  Phase phase = Phase::kPreparation;
+  std::uint64_t step = 0;  ///< steps completed in the current phase
+
+  // Preparation (settling): its results, final once phase is kProduction.
+  bool settled = false;
+  std::uint64_t preparation_steps = 0;
+  double preparation_time = 0.0;            ///< s of settling
+  double preparation_kinetic_energy = 0.0;  ///< J per particle at the end
+  double preparation_wall_seconds = 0.0;    ///< wall-clock s spent settling so far
+
+  // Production accumulators.
+  double max_overlap_run = 0.0;     ///< largest relative overlap so far (both phases)
+  double max_overlap_sample = 0.0;  ///< largest since the last sample
+  double overlap_sum = 0.0;         ///< sum of the mean relative overlap of each sample
+  std::uint64_t overlap_samples = 0;
+  std::uint64_t next_snapshot = 0;       ///< index of the next snapshot time to consider
+  std::uint64_t timeseries_bytes = 0;    ///< bytes of timeseries.csv(.part) written and synced
+  double production_wall_seconds = 0.0;  ///< wall-clock s of production so far
+  double wall_seconds = 0.0;             ///< wall-clock s of the whole run so far
+};
+
+/// The simulation's state as read from a checkpoint, to be applied to a
+/// Simulation built from the same scenario (restore_simulation).
+struct SimulationState {
+  Particles particles;
+  PairList pairs;
+  WallList walls;
+  std::uint64_t rebuilds = 0;
+  std::vector<Vec3> x_ref, body_ref;
+  std::uint64_t steps = 0, steps_since_origin = 0;
+  double time_origin = 0.0;
+  bool frozen = false;
+};
+
+/// A checkpoint as read from disk.
+struct Checkpoint {
+  std::string demix_version;  ///< of the writer
+  ScenarioSource source;
+  std::uint64_t derived_fingerprint = 0;
+  RunProgress progress;
+  SimulationState simulation;
+  std::optional<PaperAnalysisState> analysis;
+};
+
+/// Fingerprint of the derived values (dt, stiffness, damping, particle count,
+/// radii): equal when a scenario resolves to the same run.
+std::uint64_t derived_fingerprint(const Derived& d);
+
+/// The checkpoint's bytes (the whole file).
+std::string encode_checkpoint(const ScenarioSource& source, const Derived& derived,
+                              const RunProgress& progress, const Simulation& sim,
+                              const PaperAnalysisState* analysis);
+
+/// Writes a checkpoint to `path` atomically. Throws RunError on I/O failure.
+void write_checkpoint(const std::string& path, const ScenarioSource& source, const Derived& derived,
+                      const RunProgress& progress, const Simulation& sim,
+                      const PaperAnalysisState* analysis);
+
+/// Decodes a checkpoint's bytes; `name` names the file in messages. Throws
+/// InputError for anything but a complete, intact checkpoint of this format.
+Checkpoint decode_checkpoint(std::string_view bytes, const std::string& name);
+
+/// Reads and decodes a checkpoint file. Throws InputError.
+Checkpoint read_checkpoint(const std::string& path);
+
+/// Applies a checkpoint's state to `sim`, which must have been built from the
+/// same scenario. Afterwards every future step is bit-identical to the
+/// checkpointed run's. Throws InputError if the state does not fit (particle
+/// count, walls, integrator). `name` names the checkpoint in messages.
+void restore_simulation(Simulation& sim, SimulationState&& state, const std::string& name);
+
+/// Applies a checkpoint's analysis state to `analysis`, built with the same
+/// parameters. Throws InputError if the shapes differ.
+void restore_analysis(PaperAnalysis& analysis, PaperAnalysisState&& state, const std::string& name);
+
+}  // namespace demix
