@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <unordered_set>
 
@@ -34,9 +35,22 @@ std::vector<std::string> split(const std::string& line) {
   return out;
 }
 
+/// A field as quoted in a message: at most 32 characters, anything but
+/// printable ASCII shown as '?' (a binary file makes a short message, not
+/// a screenful of bytes).
+std::string quoted(const std::string& f) {
+  std::string out;
+  for (unsigned char c : f.substr(0, 32))
+    out += c >= 0x20 && c < 0x7f ? char(c) : '?';
+  return f.size() > 32 ? out + "..." : out;
+}
+
 }  // namespace
 
 Particles read_particle_csv(const std::string& path, double density) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(fmt::format("{}: is a folder, not a particle file", path));
   std::ifstream in(path);
   if (!in) throw InputError(fmt::format("{}: cannot open the particle file", path));
   static constexpr std::array<const char*, 11> kColumns = {"id", "radius", "x",  "y",  "z", "vx",
@@ -60,9 +74,10 @@ Particles read_particle_csv(const std::string& path, double density) {
         ++c;
       if (c == kColumns.size())
         throw InputError(fmt::format("{}:{}: unknown column \"{}\"; the header must be {}", path,
-                                     line_no, names[k], kParticleCsvHeader));
+                                     line_no, quoted(names[k]), kParticleCsvHeader));
       if (column[c] >= 0)
-        throw InputError(fmt::format("{}:{}: column \"{}\" given twice", path, line_no, names[k]));
+        throw InputError(
+            fmt::format("{}:{}: column \"{}\" given twice", path, line_no, quoted(names[k])));
       column[c] = int(k);
     }
     for (std::size_t c = 0; c < kColumns.size(); ++c)
@@ -91,16 +106,17 @@ Particles read_particle_csv(const std::string& path, double density) {
       if (c == 0) {
         id = std::strtoll(f.c_str(), &end, 10);
         if (*end || errno == ERANGE)
-          throw InputError(fmt::format("{}:{}: id \"{}\" is not an integer", path, line_no, f));
+          throw InputError(
+              fmt::format("{}:{}: id \"{}\" is not an integer", path, line_no, quoted(f)));
         continue;
       }
       v[c] = std::strtod(f.c_str(), &end);
       if (*end || end == f.c_str())
         throw InputError(
-            fmt::format("{}:{}: {} \"{}\" is not a number", path, line_no, kColumns[c], f));
+            fmt::format("{}:{}: {} \"{}\" is not a number", path, line_no, kColumns[c], quoted(f)));
       if (!std::isfinite(v[c]))
         throw InputError(
-            fmt::format("{}:{}: {} is {} (must be finite)", path, line_no, kColumns[c], f));
+            fmt::format("{}:{}: {} is {} (must be finite)", path, line_no, kColumns[c], quoted(f)));
     }
     if (!(v[1] > 0.0))
       throw InputError(

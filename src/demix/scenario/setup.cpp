@@ -185,11 +185,43 @@ double sphere_mass(double r, double density) {
   return 4.0 / 3.0 * std::numbers::pi * r * r * r * density;
 }
 
+/// Every mass and moment of inertia a positive, finite number: a radius so
+/// small (or large) that m = 4/3 pi r^3 rho or I = 2/5 m r^2 under- or
+/// overflows would give infinite accelerations, not an error.
+void check_masses(const Scenario& sc, const Particles& p) {
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const bool ok = std::isnormal(p.mass[i]) && std::isnormal(p.inv_mass[i]) &&
+                    std::isnormal(p.inv_inertia[i]) && std::isnormal(1.0 / p.inv_inertia[i]);
+    if (ok) continue;
+    const std::string what = fmt::format(
+        "radius {} m and density {} kg/m^3 give a mass of {} kg and a moment of inertia of {} "
+        "kg m^2, out of the range of numbers",
+        p.radius[i], sc.material.density, p.mass[i], 1.0 / p.inv_inertia[i]);
+    if (sc.particles.file.empty())
+      throw InputError(fmt::format("{}: particles.radius: {}", sc.file, what));
+    throw InputError(fmt::format("{}: particle {}: {}", sc.particles.file, p.id[i], what));
+  }
+}
+
 }  // namespace
 
 Particles make_particles(const Scenario& sc) {
-  if (sc.particles.file.empty()) return place_random(sc);
+  if (sc.particles.file.empty()) {
+    // The extreme radii first: placement divides by them.
+    Particles extremes;
+    for (double r : {sc.particles.radius_min, sc.particles.radius_max})
+      extremes.add(0, r, sc.material.density, {});
+    check_masses(sc, extremes);
+    const Vec3 L = sc.domain.size;
+    if (std::max({L.x, L.y, L.z}) / (2.0 * sc.particles.radius_max) > 1e9)
+      throw InputError(fmt::format(
+          "{}: particles.radius: the box is more than 1e9 particle diameters wide ({} m for "
+          "spheres of {} m)",
+          sc.file, std::max({L.x, L.y, L.z}), sc.particles.radius_max));
+    return place_random(sc);
+  }
   Particles p = read_particle_csv(sc.particles.file, sc.material.density);
+  check_masses(sc, p);
   check_particles(sc, p);
   return p;
 }
@@ -273,6 +305,27 @@ Derived derive(const Scenario& sc, const Particles& p) {
     const double interval = sc.output.sample_interval;
     d.dt = interval / std::ceil(interval / std::min(d.contact_time / 20.0, stable_dt) - 1e-9);
   }
+  // Numbers out of range (a radius or a stiffness so extreme that t_c
+  // underflows, a dt of 1e-300 s) stop here, not as a run of 1e300 steps.
+  if (!(std::isfinite(d.gamma_n) && std::isfinite(d.gamma_t) && d.contact_time > 0.0 &&
+        std::isfinite(d.contact_time) && d.dt > 0.0 && std::isfinite(d.dt)))
+    throw InputError(fmt::format(
+        "{}: the contact parameters are out of range (t_c = {:.3g} s, gamma_n = {:.3g} 1/s, dt = "
+        "{:.3g} s): check material.youngs_modulus, material.density, material.gamma_n and the "
+        "radii",
+        sc.file, d.contact_time, d.gamma_n, d.dt));
+  constexpr double kMaxSteps = 1e12;
+  const std::pair<const char*, double> spans[] = {
+      {"simulation.duration", sc.simulation.duration},
+      {"output.sample_interval", sc.output.sample_interval},
+      {"preparation.max_time", sc.preparation.settle ? sc.preparation.max_time : 0.0},
+      {"preparation.check_interval", sc.preparation.settle ? sc.preparation.check_interval : 0.0}};
+  for (const auto& [key, span] : spans)
+    if (span / d.dt > kMaxSteps)
+      throw InputError(
+          fmt::format("{}: {}: {:g} s is {:.3g} steps of dt = {:.4g} s; the limit is "
+                      "{:g} steps",
+                      sc.file, key, span, span / d.dt, d.dt, kMaxSteps));
   d.sample_every =
       std::max<std::uint64_t>(1, std::uint64_t(std::llround(sc.output.sample_interval / d.dt)));
   d.steps = std::uint64_t(std::llround(sc.simulation.duration / d.dt));
