@@ -83,6 +83,9 @@ struct Scenario {
     std::string dir = "out/run";    ///< resolved path
     double sample_interval = 0.05;  ///< s
     std::vector<double> snapshots;  ///< times (s) of particles_t<time>.csv
+    /// Simulated s between checkpoints (checkpoint.bin, for `demix resume`);
+    /// 0 = only at the end of the preparation and when stopped by a signal.
+    double checkpoint_interval = 10.0;
   } output;
 };
 

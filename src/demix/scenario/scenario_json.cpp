@@ -109,6 +109,7 @@ Json scenario_json(const Scenario& sc) {
     s["dir"] = sc.output.dir;
     s["sample_interval"] = sc.output.sample_interval;
     s["snapshots"] = numbers(sc.output.snapshots);
+    s["checkpoint_interval"] = sc.output.checkpoint_interval;
   }
   return j;
 }

@@ -471,6 +471,7 @@ Scenario read(const toml::table& doc, const std::string& file, const std::string
     o.snapshots = s.numbers("snapshots", {});
     for (double t : o.snapshots)
       if (t < 0) s.fail("snapshots", "times must be >= 0");
+    o.checkpoint_interval = s.non_negative("checkpoint_interval", o.checkpoint_interval);
     s.check_unknown();
   }
   root.check_unknown();
