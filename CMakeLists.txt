@@ -12,6 +12,8 @@ endif()
 option(DEMIX_NATIVE "Optimise for the building machine's CPU (-march=native)" ON)
 option(DEMIX_BUILD_TESTS "Build the test suite" ON)
 option(DEMIX_BUILD_BENCH "Build the benchmarks" ON)
+option(DEMIX_TOML_HEADER_ONLY
+       "Compile toml++ into demix from its headers (so that sanitizers and the fuzzer see it)" OFF)
 
 find_package(OpenMP REQUIRED)
 find_package(fmt REQUIRED)
@@ -33,8 +35,19 @@ file(GLOB_RECURSE DEMIX_LIB_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/
 add_library(demix_lib STATIC ${DEMIX_LIB_SOURCES})
 set_target_properties(demix_lib PROPERTIES OUTPUT_NAME demix)
 target_include_directories(demix_lib PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(demix_lib PUBLIC OpenMP::OpenMP_CXX fmt::fmt demix_warnings
-                               PRIVATE tomlplusplus::tomlplusplus)
+target_link_libraries(demix_lib PUBLIC OpenMP::OpenMP_CXX fmt::fmt demix_warnings)
+if(DEMIX_TOML_HEADER_ONLY)
+  get_target_property(DEMIX_TOML_INCLUDE tomlplusplus::tomlplusplus INTERFACE_INCLUDE_DIRECTORIES)
+  target_include_directories(demix_lib SYSTEM PRIVATE ${DEMIX_TOML_INCLUDE})
+  # Without toml++'s internal assertions, as Debian's library is built: some
+  # malformed table headers trip one (upstream marzer/tomlplusplus#294 and
+  # PR #301) where the parser then reports a syntax error all the same.
+  # (A function-like macro: CMake passes it only as a raw option.)
+  target_compile_definitions(demix_lib PRIVATE TOML_HEADER_ONLY=1)
+  target_compile_options(demix_lib PRIVATE "-DTOML_ASSERT(expr)=((void)0)")
+else()
+  target_link_libraries(demix_lib PRIVATE tomlplusplus::tomlplusplus)
+endif()
 target_compile_definitions(demix_lib PRIVATE DEMIX_VERSION="${PROJECT_VERSION}"
                                              DEMIX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

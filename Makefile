@@ -1,13 +1,15 @@
 # demix: the two commands of the README, and a few more.
 #   make         install missing Debian packages, build
 #   make paper   ... and run the paper's study into out/paper/
-#   make test    ... and run the whole test suite
+#   make test    ... and run the whole test suite, then again under
+#                AddressSanitizer + UBSan (clang, preset asan, in build-asan/)
+#                with the fuzzers for a bounded time
 #   make bench   ... and run the benchmarks (demix vs LAMMPS/LIGGGHTS)
 BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 
-.PHONY: all deps build paper test bench format clean
+.PHONY: all deps build asan paper test bench format clean
 
 all: build
 
@@ -18,11 +20,19 @@ build: deps
 	cmake -S . -B $(BUILD) $(CMAKE_FLAGS)
 	cmake --build $(BUILD) -j $(JOBS)
 
+# The sanitizer build (CMakePresets.json): the whole suite, plus the libFuzzer
+# targets run as tests for FUZZ_SECONDS each.
+FUZZ_SECONDS ?= 60
+asan: deps
+	cmake --preset asan -DDEMIX_FUZZ_SECONDS=$(FUZZ_SECONDS)
+	cmake --build --preset asan -j $(JOBS)
+
 paper: build
 	./$(BUILD)/demix paper --out out/paper
 
-test: build
+test: build asan
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+	ctest --preset asan -j $(JOBS)
 
 bench: build
 	./bench/run-bench $(BUILD)
@@ -31,4 +41,4 @@ format:
 	clang-format -i $$(git ls-files '*.cpp' '*.hpp')
 
 clean:
-	rm -rf $(BUILD)
+	rm -rf $(BUILD) build-asan

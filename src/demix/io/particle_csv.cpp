@@ -53,6 +53,10 @@ Particles read_particle_csv(const std::string& path, double density) {
     throw InputError(fmt::format("{}: is a folder, not a particle file", path));
   std::ifstream in(path);
   if (!in) throw InputError(fmt::format("{}: cannot open the particle file", path));
+  return read_particle_csv(in, path, density);
+}
+
+Particles read_particle_csv(std::istream& in, const std::string& path, double density) {
   static constexpr std::array<const char*, 11> kColumns = {"id", "radius", "x",  "y",  "z", "vx",
                                                            "vy", "vz",     "wx", "wy", "wz"};
   std::string line;

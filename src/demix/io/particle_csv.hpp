@@ -4,6 +4,7 @@
 // 17 significant digits so that a written state reads back exactly.
 #pragma once
 
+#include <istream>
 #include <string>
 
 #include "demix/particles/particles.hpp"
@@ -16,6 +17,9 @@ inline constexpr const char* kParticleCsvHeader = "id,radius,x,y,z,vx,vy,vz,wx,w
 /// (InputError) name the file, the line and the field: missing fields,
 /// non-numbers, NaN or infinity, radius <= 0, duplicate ids.
 Particles read_particle_csv(const std::string& path, double density);
+
+/// The same from a stream; `name` stands for the file in messages.
+Particles read_particle_csv(std::istream& in, const std::string& name, double density);
 
 /// The CSV text of the particles, rows sorted by id.
 std::string particle_csv(const Particles& p);

@@ -148,6 +148,13 @@ void check_particles(const Scenario& sc, const Particles& p) {
     for (int axis = 0; axis < 3; ++axis) {
       const double c = p.x[i][axis];
       const char name = "xyz"[axis];
+      // Beyond an open face a particle may start anywhere sensible, but not
+      // so far that the extent of the bed overflows (1e308 m).
+      if (std::abs(c - 0.5 * L[axis]) > 1e3 * L[axis])
+        throw InputError(fmt::format(
+            "{}: particle {} is too far from the box ({} = {} m; centres must lie within 1000 "
+            "box sizes of it)",
+            file, p.id[i], name, c));
       const double gaps[2] = {c, L[axis] - c};
       for (int side = 0; side < 2; ++side) {
         if (!sc.domain.walls[2 * axis + side]) continue;

@@ -12,6 +12,7 @@
 #include <toml++/toml.h>
 
 #include "demix/core/error.hpp"
+#include "demix/scenario/toml_prescan.hpp"
 
 namespace demix {
 
@@ -203,12 +204,14 @@ void apply_override(toml::table& doc, const std::string& text) {
   const std::string path = text.substr(0, eq), value = text.substr(eq + 1);
   const std::string origin = fmt::format("--set {}", text);
 
-  toml::table parsed;
-  try {
-    parsed = toml::parse("v = " + value, origin);
-  } catch (const toml::parse_error&) {
-    // Not a TOML value: take it as a bare string.
-    parsed = toml::table{{"v", value}};
+  // Not a TOML value (or one toml++ cannot read safely): take it as a bare string.
+  const std::string value_doc = "v = " + value;
+  toml::table parsed{{"v", value}};
+  if (!toml_prescan(value_doc)) {
+    try {
+      parsed = toml::parse(value_doc, origin);
+    } catch (const toml::parse_error&) {
+    }
   }
   toml::node& new_value = *parsed.get("v");
 
@@ -479,6 +482,8 @@ Scenario read(const toml::table& doc, const std::string& file, const std::string
 }
 
 toml::table parse(std::string_view text, const std::string& name) {
+  if (const auto problem = toml_prescan(text))
+    throw InputError(fmt::format("{}:{}", name, *problem));
   try {
     return toml::parse(text, name);
   } catch (const toml::parse_error& e) {

@@ -1,0 +1,34 @@
+// toml_prescan: non-ASCII text is fine in strings and comments, refused where
+// toml++ 3.3.0 would test it for whitespace.
+#include "demix/scenario/toml_prescan.hpp"
+
+#include <gtest/gtest.h>
+
+namespace demix {
+namespace {
+
+TEST(TomlPrescan, NonAsciiInStringsAndCommentsIsFine) {
+  EXPECT_FALSE(toml_prescan("# Džiugys et al.\na = \"é\"\nb = 'ß' # ü\n"));
+  EXPECT_FALSE(toml_prescan("s = \"\"\"\nmulti é \"quoted\" \\\" line\n\"\"\"\nt = '''ü'''\n"));
+  EXPECT_FALSE(toml_prescan("s = \"\"\"a\"\"\"\"\"\nx = 1\n"));  // closing """ plus two quotes
+  EXPECT_FALSE(toml_prescan("s = \"\"\"a \\\n   b\"\"\"\n"));    // line-ending backslash, ASCII
+  EXPECT_FALSE(toml_prescan("\"ключ\" = 1\n"));                  // a quoted key
+}
+
+TEST(TomlPrescan, NonAsciiOutsideStringsIsRefusedWithItsPlace) {
+  EXPECT_EQ(toml_prescan("a = 1\nb = 2 é\n"),
+            "2:7: a non-ASCII character outside a string or a comment");
+  EXPECT_TRUE(toml_prescan("[sé]\n"));
+  EXPECT_TRUE(toml_prescan("a = \"x\" é\n"));    // after a string closed
+  EXPECT_TRUE(toml_prescan("a = 'x\né = 1\n"));  // an unterminated literal ends at the line
+}
+
+TEST(TomlPrescan, LineEndingBackslashBeforeNonAsciiIsRefused) {
+  const auto p = toml_prescan("s = \"\"\"\\\n§\"\"\"\n");  // upstream toml++ issue 190
+  ASSERT_TRUE(p);
+  EXPECT_EQ(p->substr(0, 4), "1:8:");
+  EXPECT_TRUE(toml_prescan("s = \"\"\"a\\  \r\n\n   \xc2\xa7\"\"\"\n"));
+}
+
+}  // namespace
+}  // namespace demix
