@@ -28,7 +28,7 @@ asan: deps
 	cmake --build --preset asan -j $(JOBS)
 
 paper: build
-	./$(BUILD)/demix paper --out out/paper
+	./$(BUILD)/demix paper --out out/paper --overwrite
 
 test: build asan
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
