@@ -3,6 +3,7 @@
 //
 //   demix run SCENARIO.toml [--out DIR] [--set k=v]... [--threads N] [--quiet] [--overwrite]
 //   demix validate SCENARIO.toml [--set k=v]...
+//   demix resume DIR [--threads N] [--quiet]
 //   demix paper [--out DIR] [--quick] [--quiet] [--overwrite] [--set k=v]...
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
@@ -12,6 +13,7 @@
 #include <filesystem>
 
 #include "demix/core/error.hpp"
+#include "demix/run/checkpoint.hpp"
 #include "demix/run/paper_study.hpp"
 #include "demix/run/runner.hpp"
 #include "demix/scenario/scenario_json.hpp"
@@ -60,11 +62,23 @@ int validate(const std::string& file, const std::vector<std::string>& sets) {
   return kExitOk;
 }
 
-int run(const std::string& file, const std::vector<std::string>& sets, const RunOptions& opt) {
-  const Scenario sc = read_scenario_file(file, sets);
+int run(const std::string& file, const std::vector<std::string>& sets, RunOptions opt) {
+  // The scenario's text is kept in the run's checkpoints, for demix resume.
+  const ScenarioSource source = load_scenario_source(file, sets);
+  const Scenario sc = source.read();
+  opt.source = &source;
   const Json summary = run_scenario(sc, opt);
   if (!opt.quiet)
     fmt::print("done: outputs in {}\n", opt.out_dir.empty() ? sc.output.dir : opt.out_dir);
+  return kExitOk;
+}
+
+int resume(const std::string& dir, const RunOptions& opt) {
+  if (!resume_run(dir, opt)) {
+    fmt::print("{}: the run is complete (summary.json exists); nothing to resume\n", dir);
+    return kExitOk;
+  }
+  if (!opt.quiet) fmt::print("done: outputs in {}\n", dir);
   return kExitOk;
 }
 
@@ -95,6 +109,14 @@ int main(int argc, char** argv) {
   validate_cmd->add_option("--set", sets,
                            "Override a scenario key: section.key=value (repeatable)");
 
+  std::string resume_dir;
+  CLI::App* resume_cmd = app.add_subcommand(
+      "resume", "Continue a stopped or killed run from its latest checkpoint, to the same end");
+  resume_cmd->add_option("dir", resume_dir, "The run's output folder")->required();
+  resume_cmd->add_option("--threads", opt.threads, "OpenMP threads (default: all cores)")
+      ->check(CLI::Range(1, 1024));
+  resume_cmd->add_flag("--quiet", opt.quiet, "No progress display");
+
   PaperStudyOptions paper;
   paper.scenario = DEMIX_SOURCE_DIR "/scenarios/paper.toml";
   paper.figures_script = DEMIX_SOURCE_DIR "/tools/paper_figures.py";
@@ -124,6 +146,7 @@ int main(int argc, char** argv) {
   try {
     if (*run_cmd) return run(file, sets, opt);
     if (*validate_cmd) return validate(file, sets);
+    if (*resume_cmd) return resume(resume_dir, opt);
     if (*paper_cmd) {
       paper.executable = fs_self();
       return run_paper_study(paper);
@@ -132,7 +155,8 @@ int main(int argc, char** argv) {
     fmt::print(stderr, "error: {}\n", e.what());
     return kExitBadInput;
   } catch (const RunError& e) {
-    fmt::print(stderr, "error: {}\n", e.what());
+    // 128 + a signal: a polite stop (SIGINT, SIGTERM), not an error.
+    fmt::print(stderr, "{}: {}\n", e.exit_code() > 128 ? "stopped" : "error", e.what());
     return e.exit_code();
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: {}\n", e.what());

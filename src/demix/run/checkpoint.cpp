@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -394,6 +396,57 @@ void restore_analysis(PaperAnalysis& analysis, PaperAnalysisState&& s, const std
   }
   if (!fits) damaged(name, "the analysis state does not match the scenario's analysis");
   analysis.state() = std::move(s);
+}
+
+Checkpointer::Checkpointer(const std::string& dir, const ScenarioSource* source,
+                           const Derived& derived, double interval)
+    : path_((fs::path(dir) / kCheckpointFile).string()),
+      source_(source),
+      derived_(derived),
+      interval_(interval) {}
+
+std::uint64_t Checkpointer::every(std::uint64_t unit) const {
+  if (!enabled() || !(interval_ > 0.0)) return 0;
+  const double units = std::round(interval_ / (double(unit) * derived_.dt));
+  return unit * std::uint64_t(std::clamp(units, 1.0, 1e12));
+}
+
+void Checkpointer::write(const RunProgress& progress, const Simulation& sim,
+                         const PaperAnalysisState* analysis) {
+  if (!enabled()) return;
+  write_checkpoint(path_, *source_, derived_, progress, sim, analysis);
+  last_time_ = sim.time();
+  written_ = true;
+}
+
+void Checkpointer::remove() const {
+  std::error_code ec;
+  fs::remove(path_, ec);
+  fs::remove(path_ + ".tmp", ec);
+}
+
+std::string Checkpointer::kept_note() const {
+  if (!written_) return "";
+  return fmt::format(" The last good checkpoint (t = {:.6g} s) is kept in {}.", last_time_, path_);
+}
+
+void reopen_timeseries(StreamingFile& series, const std::string& path, std::uint64_t bytes) {
+  const std::string part = path + ".part";
+  std::error_code ec;
+  if (!fs::exists(part, ec) && fs::exists(path, ec)) {
+    // Killed after the series was committed but before the summary: take it
+    // back; it is cut to the checkpoint's length below.
+    fs::rename(path, part, ec);
+    if (ec) throw InputError(fmt::format("{}: cannot reopen: {}", path, ec.message()));
+  }
+  const auto size = fs::file_size(part, ec);
+  if (ec)
+    throw InputError(fmt::format("{}: missing: the run's time series cannot be continued", part));
+  if (size < bytes)
+    throw InputError(fmt::format(
+        "{}: {} bytes, shorter than the {} the checkpoint records: the time series was damaged",
+        part, size, bytes));
+  series.open(path, false, static_cast<long long>(bytes));
 }
 
 }  // namespace demix

@@ -35,6 +35,7 @@
 
 #include "demix/analysis/paper_analysis.hpp"
 #include "demix/engine/simulation.hpp"
+#include "demix/io/atomic_file.hpp"
 #include "demix/scenario/scenario.hpp"
 
 namespace demix {
@@ -131,6 +132,48 @@ Checkpoint read_checkpoint(const std::string& path);
 /// checkpointed run's. Throws InputError if the state does not fit (particle
 /// count, walls, integrator). `name` names the checkpoint in messages.
 void restore_simulation(Simulation& sim, SimulationState&& state, const std::string& name);
+
+/// Where and when a run writes its checkpoints: DIR/checkpoint.bin, at the
+/// start of each phase, every output.checkpoint_interval of simulated time
+/// (rounded to the phase's natural points: samples, settling checks) and
+/// when stopped by a signal. Without a ScenarioSource (a run started from a
+/// Scenario built in code) nothing is written: resume could not read it.
+class Checkpointer {
+ public:
+  Checkpointer(const std::string& dir, const ScenarioSource* source, const Derived& derived,
+               double interval);
+
+  bool enabled() const { return source_ != nullptr; }
+  const std::string& path() const { return path_; }
+
+  /// Steps between periodic checkpoints of a phase whose checkpoints may only
+  /// fall every `unit` steps; 0 when there are none.
+  std::uint64_t every(std::uint64_t unit) const;
+
+  /// Writes a checkpoint of this state (no-op when disabled).
+  void write(const RunProgress& progress, const Simulation& sim,
+             const PaperAnalysisState* analysis);
+
+  /// Removes the checkpoint (and a temporary left by a kill) of a completed run.
+  void remove() const;
+
+  /// For a blow-up message: where the last good checkpoint is, or "".
+  std::string kept_note() const;
+
+ private:
+  std::string path_;
+  const ScenarioSource* source_;
+  const Derived& derived_;
+  double interval_;
+  double last_time_ = 0.0;
+  bool written_ = false;
+};
+
+/// Reopens a run's time series to continue it at `bytes` (what the
+/// checkpoint recorded): DIR/timeseries.csv.part, or the finished
+/// timeseries.csv of a run killed before its summary. Throws InputError if
+/// it is missing or shorter.
+void reopen_timeseries(StreamingFile& series, const std::string& path, std::uint64_t bytes);
 
 /// Applies a checkpoint's analysis state to `analysis`, built with the same
 /// parameters. Throws InputError if the shapes differ.
