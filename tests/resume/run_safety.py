@@ -1,0 +1,357 @@
+#!/usr/bin/env python3
+"""Tests of runs that are stopped, killed, blow up or cannot write, through the
+real demix binary.
+
+usage: run_safety.py DEMIX WORKDIR TEST
+
+TEST is one of:
+  kill      SIGKILL at random moments (the run, then each resume), resume until
+            done: outputs byte-identical to an uninterrupted run
+  sigint    SIGINT mid-run: exit 130, a resume hint, then resume: identical
+  sigterm   the same with SIGTERM: exit 143
+  damaged   a damaged or foreign checkpoint.bin is refused (exit 2); a folder
+            without one says so
+  blowup    a huge forced dt: exit 3 naming a particle and the time, the last
+            good checkpoint kept, no summary.json
+  existing  a folder holding a run is refused without --overwrite; other files
+            in it survive --overwrite
+  devfull   outputs that cannot be written (ENOSPC through /dev/full): a clear
+            message, non-zero exit, no file under a final name
+  tinyfs    a 64 KiB tmpfs fills up mid-run, and a read-only one (skipped, exit
+            77, where mounting is not allowed)
+"""
+import json
+import os
+import random
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SCENARIO = os.path.join(HERE, "small.toml")
+# summary.json keys that time the run rather than measure it
+TIMING = {"wall_seconds", "production_wall_seconds", "particle_steps_per_second", "threads"}
+OUTPUTS = ["particles_initial.csv", "particles_final.csv", "particles_t0.4.csv", "timeseries.csv",
+           "trajectories.csv", "radius_histogram.csv", "velocity_field_xy.csv",
+           "velocity_field_xz.csv", "velocity_field_yz.csv"]
+
+
+def fail(msg):
+    print("FAILED: " + msg)
+    sys.exit(1)
+
+
+def demix(*args, **kw):
+    return subprocess.run([DEMIX, *args], capture_output=True, text=True, timeout=600, **kw)
+
+
+def start(*args):
+    return subprocess.Popen([DEMIX, *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True)
+
+
+def measures(path):
+    def strip(v):
+        if isinstance(v, dict):
+            return {k: strip(x) for k, x in v.items() if k not in TIMING}
+        return v
+    with open(path) as f:
+        return strip(json.load(f))
+
+
+def reference():
+    ref = os.path.join(WORK, "reference")
+    if not os.path.exists(os.path.join(ref, "summary.json")):
+        t0 = time.time()
+        p = demix("run", SCENARIO, "--out", ref, "--quiet", "--overwrite", "--threads", "1")
+        if p.returncode != 0:
+            fail(f"reference run: exit {p.returncode}: {p.stderr}")
+        with open(os.path.join(ref, "seconds"), "w") as f:
+            f.write(str(time.time() - t0))
+    with open(os.path.join(ref, "seconds")) as f:
+        return ref, float(f.read())
+
+
+def same_as_reference(ref, out):
+    for f in OUTPUTS:
+        a, b = os.path.join(ref, f), os.path.join(out, f)
+        if not os.path.exists(b):
+            fail(f"{b} is missing")
+        with open(a, "rb") as x, open(b, "rb") as y:
+            if x.read() != y.read():
+                fail(f"{b} differs from the uninterrupted run's")
+    if measures(os.path.join(ref, "summary.json")) != measures(os.path.join(out, "summary.json")):
+        fail(f"{out}/summary.json: the measures differ from the uninterrupted run's")
+    left = [f for f in os.listdir(out) if f.endswith((".tmp", ".part")) or f == "checkpoint.bin"]
+    if left:
+        fail(f"{out}: left behind: {left}")
+
+
+def run_killed(out, delay, log):
+    """demix run, SIGKILL after `delay` s; returns True if it finished first."""
+    p = start("run", SCENARIO, "--out", out, "--quiet", "--overwrite", "--threads", "1")
+    return kill_after(p, delay, log, "run")
+
+
+def kill_after(p, delay, log, what):
+    try:
+        p.wait(timeout=delay)
+    except subprocess.TimeoutExpired:
+        p.send_signal(signal.SIGKILL)
+        out, _ = p.communicate()
+        where = [l for l in out.splitlines() if l.startswith("resuming")]
+        at = f" ({where[0].split(' at ', 1)[1]})" if where else ""
+        log.append(f"{what}{at} killed after {delay:.3f} s")
+        return False
+    out, err = p.communicate()
+    if p.returncode != 0:
+        fail(f"{what} exit {p.returncode}: {err}")
+    where = [l for l in out.splitlines() if l.startswith("resuming")]
+    at = f" ({where[0].split(' at ', 1)[1]})" if where else ""
+    log.append(f"{what}{at} ran to the end")
+    return True
+
+
+def test_kill():
+    ref, seconds = reference()
+    rng = random.Random(20240607)
+    # Spread over the whole run (set-up, settling, the phase change,
+    # production, the final outputs), then random moments.
+    firsts = [f * seconds for f in (0.01, 0.1, 0.3, 0.45, 0.6, 0.9, 0.99)]
+    firsts += [rng.uniform(0.0, 1.05 * seconds) for _ in range(3)]
+    for trial, first in enumerate(firsts):
+        out = os.path.join(WORK, f"kill{trial}")
+        shutil.rmtree(out, ignore_errors=True)
+        log = []
+        done = run_killed(out, first, log)
+        kills = 0
+        while not done:
+            if not os.path.exists(os.path.join(out, "checkpoint.bin")) and \
+                    not os.path.exists(os.path.join(out, "summary.json")):
+                # Killed before the first checkpoint: resume says so (exit 2),
+                # and the run starts again.
+                r = demix("resume", out)
+                if r.returncode != 2 or not ("no checkpoint" in r.stderr or "no such" in r.stderr):
+                    fail(f"resume without a checkpoint: exit {r.returncode}: {r.stderr}")
+                done = run_killed(out, 600, log)
+                continue
+            p = start("resume", out, "--threads", str(1 + kills % 2))
+            # Resumes are killed too, at random, for the first two.
+            delay = rng.uniform(0.05, 0.7) * seconds if kills < 2 else 600
+            done = kill_after(p, delay, log, "resume")
+            kills += 1
+        same_as_reference(ref, out)
+        print(f"trial {trial}: " + "; ".join(log) + ": identical")
+
+
+def test_signal(sig, code):
+    ref, seconds = reference()
+    rng = random.Random(sig)
+    for trial, frac in enumerate((0.2, 0.5, rng.uniform(0.3, 0.9))):
+        out = os.path.join(WORK, f"{signal.Signals(sig).name}{trial}")
+        shutil.rmtree(out, ignore_errors=True)
+        p = start("run", SCENARIO, "--out", out, "--quiet", "--threads", "1")
+        # Once the run has started (its first checkpoint exists), a signal.
+        t0 = time.time()
+        while not os.path.exists(os.path.join(out, "checkpoint.bin")):
+            if p.poll() is not None or time.time() - t0 > 60:
+                fail("the run did not start")
+            time.sleep(0.005)
+        time.sleep(frac * seconds)
+        p.send_signal(sig)
+        _, err = p.communicate(timeout=600)
+        if p.returncode == 0:
+            print(f"trial {trial}: finished before the signal")
+            continue
+        if p.returncode != code:
+            fail(f"exit {p.returncode}, expected {code}: {err}")
+        if f"demix resume {out}" not in err or len(err.strip().splitlines()) > 3:
+            fail(f"no short resume hint: {err}")
+        if os.path.exists(os.path.join(out, "summary.json")):
+            fail("an interrupted run wrote summary.json")
+        if not os.path.exists(os.path.join(out, "timeseries.csv.part")) and \
+                not os.path.exists(os.path.join(out, "timeseries.csv")):
+            pass  # stopped during the preparation: no series yet
+        r = demix("resume", out, "--threads", "2")
+        if r.returncode != 0:
+            fail(f"resume: exit {r.returncode}: {r.stderr}")
+        same_as_reference(ref, out)
+        print(f"trial {trial}: {err.strip()} -> {r.stdout.splitlines()[0]}: identical")
+
+
+def test_damaged():
+    _, seconds = reference()
+    out = os.path.join(WORK, "damaged")
+    shutil.rmtree(out, ignore_errors=True)
+    p = start("run", SCENARIO, "--out", out, "--quiet", "--threads", "1")
+    time.sleep(0.5 * seconds)
+    p.send_signal(signal.SIGTERM)
+    p.communicate(timeout=600)
+    ckpt = os.path.join(out, "checkpoint.bin")
+    good = open(ckpt, "rb").read()
+    cases = {
+        "flipped byte": good[:len(good) // 2] + bytes([good[len(good) // 2] ^ 1]) + good[len(good) // 2 + 1:],
+        "truncated": good[:len(good) // 3],
+        "foreign": b"PK\x03\x04 not a checkpoint at all" * 10,
+        "empty": b"",
+    }
+    expect = {"flipped byte": "corrupt", "truncated": "truncated", "foreign": "not a demix checkpoint",
+              "empty": "not a demix checkpoint"}
+    for name, data in cases.items():
+        with open(ckpt, "wb") as f:
+            f.write(data)
+        r = demix("resume", out, "--threads", "1")
+        if r.returncode != 2 or expect[name] not in r.stderr or "checkpoint.bin" not in r.stderr:
+            fail(f"{name}: exit {r.returncode}: {r.stderr}")
+        print(f"{name}: {r.stderr.strip()}")
+    os.remove(ckpt)
+    r = demix("resume", out)
+    if r.returncode != 2 or "no checkpoint" not in r.stderr:
+        fail(f"no checkpoint: exit {r.returncode}: {r.stderr}")
+    r = demix("resume", os.path.join(WORK, "no-such-folder"))
+    if r.returncode != 2 or "no such run folder" not in r.stderr:
+        fail(f"no folder: exit {r.returncode}: {r.stderr}")
+    print("refused: " + r.stderr.strip())
+
+
+def test_blowup():
+    out = os.path.join(WORK, "blowup")
+    shutil.rmtree(out, ignore_errors=True)
+    # 100 times the automatic dt, forced: contacts are resolved in a fraction
+    # of a step and the bed explodes once the bar pushes.
+    r = demix("run", SCENARIO, "--out", out, "--quiet", "--threads", "1",
+              "--set", "simulation.dt=2.6e-3",
+              "--set", "simulation.force_dt=true", "--set", "preparation.settle=false")
+    err = r.stderr.strip()
+    print(err)
+    if r.returncode != 3:
+        fail(f"exit {r.returncode}, expected 3")
+    for needle in ("blow-up at t = ", "time step too large", "last good checkpoint",
+                   "checkpoint.bin"):
+        if needle not in err:
+            fail(f"message lacks: {needle}")
+    if not re.search(r"particles? \d+ ", err):
+        fail("the message names no particle")
+    if os.path.exists(os.path.join(out, "summary.json")) or \
+            os.path.exists(os.path.join(out, "timeseries.csv")):
+        fail("a blown-up run presents outputs as complete")
+    # The checkpoint kept is good: it reads, and resuming repeats the blow-up.
+    r2 = demix("resume", out, "--quiet", "--threads", "1")
+    if r2.returncode != 3:
+        fail(f"resume of the kept checkpoint: exit {r2.returncode}: {r2.stderr}")
+
+
+def test_existing():
+    out = os.path.join(WORK, "existing")
+    shutil.rmtree(out, ignore_errors=True)
+    os.makedirs(out)
+    with open(os.path.join(out, "notes.txt"), "w") as f:
+        f.write("mine\n")
+    args = ["run", SCENARIO, "--out", out, "--quiet", "--threads", "1",
+            "--set", "simulation.duration=0.05",
+            "--set", "preparation.settle=false"]
+    if demix(*args).returncode != 0:
+        fail("first run")
+    before = open(os.path.join(out, "particles_final.csv")).read()
+    r = demix(*args)
+    if r.returncode != 2 or "already holds a run" not in r.stderr or "--overwrite" not in r.stderr:
+        fail(f"second run not refused: exit {r.returncode}: {r.stderr}")
+    if open(os.path.join(out, "particles_final.csv")).read() != before:
+        fail("a refused run changed the earlier outputs")
+    if demix(*args, "--overwrite").returncode != 0:
+        fail("--overwrite")
+    if open(os.path.join(out, "notes.txt")).read() != "mine\n":
+        fail("--overwrite destroyed a file that is not an output")
+    print("refused: " + r.stderr.strip())
+
+
+def test_devfull():
+    ref, _ = reference()
+    for victim in ("summary.json.tmp", "timeseries.csv.part", "checkpoint.bin.tmp",
+                   "particles_initial.csv.tmp"):
+        out = os.path.join(WORK, "devfull-" + victim)
+        shutil.rmtree(out, ignore_errors=True)
+        os.makedirs(out)
+        os.symlink("/dev/full", os.path.join(out, victim))
+        r = demix("run", SCENARIO, "--out", out, "--quiet", "--overwrite", "--threads", "1")
+        err = r.stderr.strip()
+        if r.returncode == 0 or "No space left on device" not in err or len(err.splitlines()) > 3:
+            fail(f"{victim}: exit {r.returncode}: {err}")
+        final = victim.rsplit(".", 1)[0]
+        if os.path.exists(os.path.join(out, final)):
+            fail(f"{victim}: {final} exists after a failed write")
+        if os.path.exists(os.path.join(out, "summary.json")):
+            fail(f"{victim}: summary.json exists after a failed run")
+        print(f"{victim}: exit {r.returncode}: {err}")
+
+
+def test_tinyfs():
+    ref, _ = reference()
+    mnt = os.path.join(WORK, "tinyfs")
+    os.makedirs(mnt, exist_ok=True)
+    subprocess.run(["umount", mnt], capture_output=True)
+    if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=64k", "tmpfs", mnt],
+                      capture_output=True).returncode != 0:
+        print("cannot mount a tmpfs here: skipped")
+        sys.exit(77)
+    subprocess.run(["umount", mnt])
+    # File systems of several sizes: each run either fails at some write with a
+    # clear message, leaving only complete files under final names, or (big
+    # enough) succeeds with the reference's outputs.
+    for kib in (64, 128, 192, 256, 320, 1024):
+        if subprocess.run(["mount", "-t", "tmpfs", "-o", f"size={kib}k", "tmpfs", mnt],
+                          capture_output=True).returncode != 0:
+            fail("cannot mount a tmpfs")
+        try:
+            out = os.path.join(mnt, "run")
+            r = demix("run", SCENARIO, "--out", out, "--quiet", "--threads", "1")
+            err = r.stderr.strip()
+            if r.returncode == 0:
+                same_as_reference(ref, out)
+                print(f"{kib} KiB: complete and identical")
+                continue
+            if "No space left on device" not in err or len(err.splitlines()) > 3:
+                fail(f"{kib} KiB: exit {r.returncode}: {err}")
+            for f in os.listdir(out):
+                if f in OUTPUTS or f == "summary.json":
+                    with open(os.path.join(out, f), "rb") as x, \
+                            open(os.path.join(ref, f), "rb") as y:
+                        if x.read() != y.read():
+                            fail(f"{kib} KiB: {f} is under its final name but incomplete")
+            if os.path.exists(os.path.join(out, "summary.json")):
+                fail(f"{kib} KiB: summary.json on a full file system")
+            print(f"{kib} KiB: exit {r.returncode}: {err}; present: "
+                  + ", ".join(sorted(os.listdir(out))))
+        finally:
+            subprocess.run(["umount", mnt])
+    if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=1m,ro", "tmpfs", mnt],
+                      capture_output=True).returncode != 0:
+        fail("cannot mount a read-only tmpfs")
+    try:
+        r = demix("run", SCENARIO, "--out", mnt, "--quiet", "--threads", "1")
+        err = r.stderr.strip()
+        print(f"read-only: exit {r.returncode}: {err}")
+        if r.returncode == 0 or "Read-only file system" not in err:
+            fail("a read-only folder went unnoticed")
+    finally:
+        subprocess.run(["umount", mnt])
+    r = demix("run", SCENARIO, "--out", "/proc/version/run", "--quiet", "--threads", "1")
+    print(f"not a folder: exit {r.returncode}: {r.stderr.strip()}")
+    if r.returncode == 0 or "cannot create the output folder" not in r.stderr:
+        fail("an output folder that cannot be created went unnoticed")
+
+
+TESTS = {"kill": test_kill, "sigint": lambda: test_signal(signal.SIGINT, 130),
+         "sigterm": lambda: test_signal(signal.SIGTERM, 143), "damaged": test_damaged,
+         "blowup": test_blowup, "existing": test_existing, "devfull": test_devfull,
+         "tinyfs": test_tinyfs}
+
+if __name__ == "__main__":
+    DEMIX, WORK, name = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2]), sys.argv[3]
+    WORK = os.path.join(WORK, name)
+    os.makedirs(WORK, exist_ok=True)
+    TESTS[name]()
+    print("passed")
