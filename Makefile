@@ -30,9 +30,11 @@ asan: deps
 paper: build
 	./$(BUILD)/demix paper --out out/paper --overwrite
 
+# OMP_WAIT_POLICY=PASSIVE: tests run side by side (-j), each with OpenMP
+# threads; spinning threads slow each other down several times over.
 test: build asan
-	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
-	ctest --preset asan -j $(JOBS)
+	OMP_WAIT_POLICY=PASSIVE ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+	OMP_WAIT_POLICY=PASSIVE ctest --preset asan -j $(JOBS)
 
 bench: build
 	./bench/run-bench $(BUILD)
