@@ -23,6 +23,15 @@ std::optional<std::string> toml_prescan(std::string_view text) {
       ++i;
   };
 
+  // The last significant character of code (whitespace and comments
+  // skipped). A quote opens a string only where the grammar allows one: at
+  // the start of a line or after '=', '[', ',', '{' or '.'. Elsewhere (inside
+  // a malformed number, say) toml++ does not read a string either, and what
+  // follows is code. (Found by the fuzzer: `n = 1_0ou_'<non-ASCII>`.)
+  char last = '\n';
+  const auto string_may_start = [&] {
+    return last == '\n' || last == '=' || last == '[' || last == ',' || last == '{' || last == '.';
+  };
   for (std::size_t i = 0; i < text.size(); ++i) {
     const char c = text[i];
     if (c == '\n') {
@@ -31,31 +40,31 @@ std::optional<std::string> toml_prescan(std::string_view text) {
     }
     switch (state) {
       case State::kCode:
+        if (non_ascii(c)) return at(i, "a non-ASCII character outside a string or a comment");
         if (c == '#') {
           state = State::kComment;
-        } else if (starts(i, "\"\"\"")) {
-          state = State::kMultiBasic, i += 2;
-        } else if (c == '"') {
-          state = State::kBasic;
-        } else if (starts(i, "'''")) {
-          state = State::kMultiLiteral, i += 2;
-        } else if (c == '\'') {
-          state = State::kLiteral;
-        } else if (non_ascii(c)) {
-          return at(i, "a non-ASCII character outside a string or a comment");
+        } else if ((c == '"' || c == '\'') && string_may_start()) {
+          const bool multi = text.substr(i, 3) == std::string(3, c);
+          if (c == '"')
+            state = multi ? State::kMultiBasic : State::kBasic;
+          else
+            state = multi ? State::kMultiLiteral : State::kLiteral;
+          if (multi) i += 2;
+        } else if (c != ' ' && c != '\t' && c != '\r') {
+          last = c;
         }
         break;
       case State::kComment:
-        if (c == '\n') state = State::kCode;
+        if (c == '\n') state = State::kCode, last = '\n';
         break;
       case State::kBasic:
         if (c == '\\')
           ++i;  // an escaped character (a newline here is invalid TOML anyway)
         else if (c == '"' || c == '\n')
-          state = State::kCode;
+          state = State::kCode, last = c;
         break;
       case State::kLiteral:
-        if (c == '\'' || c == '\n') state = State::kCode;
+        if (c == '\'' || c == '\n') state = State::kCode, last = c;
         break;
       case State::kMultiBasic:
         if (c == '\\') {
@@ -77,13 +86,13 @@ std::optional<std::string> toml_prescan(std::string_view text) {
           if (i + 1 < text.size() && text[i + 1] != '\n') ++i;  // the escaped character
         } else if (starts(i, "\"\"\"")) {
           close_multi(i, '"');
-          state = State::kCode;
+          state = State::kCode, last = '"';
         }
         break;
       case State::kMultiLiteral:
         if (starts(i, "'''")) {
           close_multi(i, '\'');
-          state = State::kCode;
+          state = State::kCode, last = '\'';
         }
         break;
     }

@@ -21,6 +21,10 @@ TEST(TomlPrescan, NonAsciiOutsideStringsIsRefusedWithItsPlace) {
   EXPECT_TRUE(toml_prescan("[sé]\n"));
   EXPECT_TRUE(toml_prescan("a = \"x\" é\n"));    // after a string closed
   EXPECT_TRUE(toml_prescan("a = 'x\né = 1\n"));  // an unterminated literal ends at the line
+  // A quote inside a malformed value does not open a string (found by the fuzzer).
+  EXPECT_TRUE(toml_prescan("nt = 1_0ou_'\xce\x90\x8a'\n"));
+  EXPECT_TRUE(toml_prescan("a = \"x\"'é'\n"));
+  EXPECT_FALSE(toml_prescan("a = [ # é\n  'é', \"é\",\n  { b = \"é\" } ]\nc.\"é\" = 1\n"));
 }
 
 TEST(TomlPrescan, LineEndingBackslashBeforeNonAsciiIsRefused) {
