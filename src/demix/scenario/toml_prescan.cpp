@@ -58,22 +58,20 @@ std::optional<std::string> toml_prescan(std::string_view text) {
         if (c == '\n') state = State::kCode, last = '\n';
         break;
       case State::kBasic:
-        if (c == '\\')
-          ++i;  // an escaped character (a newline here is invalid TOML anyway)
-        else if (c == '"' || c == '\n')
-          state = State::kCode, last = c;
-        break;
-      case State::kLiteral:
-        if (c == '\'' || c == '\n') state = State::kCode, last = c;
-        break;
-      case State::kMultiBasic:
+      case State::kMultiBasic: {
+        const bool multi = state == State::kMultiBasic;
         if (c == '\\') {
+          // toml++ tests what follows a backslash for whitespace (a
+          // line-ending backslash may have trailing blanks): a non-ASCII
+          // character there is an invalid escape it cannot read safely.
           std::size_t j = i + 1;
           while (j < text.size() && (text[j] == ' ' || text[j] == '\t' || text[j] == '\r'))
             ++j;
-          if (j < text.size() && text[j] == '\n') {
-            // A line-ending backslash: toml++ tests what follows for
-            // whitespace, character by character.
+          if (j < text.size() && non_ascii(text[j]))
+            return at(i, "a backslash before a non-ASCII character (an invalid escape)");
+          if (multi && j < text.size() && text[j] == '\n') {
+            // A line-ending backslash: so is every character up to the next
+            // non-blank one.
             std::size_t k = j;
             while (k < text.size() &&
                    (text[k] == ' ' || text[k] == '\t' || text[k] == '\r' || text[k] == '\n'))
@@ -84,10 +82,16 @@ std::optional<std::string> toml_prescan(std::string_view text) {
                         "3.3.0 misreads it; keep the character on the backslash's line)");
           }
           if (i + 1 < text.size() && text[i + 1] != '\n') ++i;  // the escaped character
-        } else if (starts(i, "\"\"\"")) {
+        } else if (multi && starts(i, "\"\"\"")) {
           close_multi(i, '"');
           state = State::kCode, last = '"';
+        } else if (!multi && (c == '"' || c == '\n')) {
+          state = State::kCode, last = c;
         }
+        break;
+      }
+      case State::kLiteral:
+        if (c == '\'' || c == '\n') state = State::kCode, last = c;
         break;
       case State::kMultiLiteral:
         if (starts(i, "'''")) {

@@ -1,13 +1,16 @@
 // A guard in front of toml++: Debian's toml++ 3.3.0 reaches undefined
 // behaviour (`__builtin_unreachable`) when its whitespace test meets a
-// non-ASCII code point in some ranges (U+00A1..U+0499, U+2C6E..U+3067) where
-// the grammar expects whitespace or syntax: upstream marzer/tomlplusplus
-// #190 and #295, fixed after 3.3.0. Found by our scenario fuzzer.
+// non-ASCII code point of some ranges (U+00A1..U+0499, U+2C6E..U+3067,
+// U+FE8C..., ...) where the grammar expects whitespace or syntax: upstream
+// marzer/tomlplusplus #190 and #295, fixed after 3.3.0. Found by our
+// scenario fuzzer.
 //
-// Outside strings and comments, valid TOML is ASCII; the one valid place the
-// parser tests a non-ASCII character for whitespace is the first character
-// after a line-ending backslash in a multi-line basic string. toml_prescan
-// refuses both before the text reaches toml++, so that no input can.
+// toml_prescan refuses, before the text reaches toml++, every place where
+// toml++ would test a non-ASCII character that way: outside strings and
+// comments (never valid TOML: bare keys are ASCII), after a backslash in a
+// basic string (an invalid escape), and after a line-ending backslash in a
+// multi-line basic string (valid TOML, but misread). Strings are recognised
+// only where the grammar allows one to start, as toml++ does.
 #pragma once
 
 #include <optional>

@@ -32,6 +32,10 @@ TEST(TomlPrescan, LineEndingBackslashBeforeNonAsciiIsRefused) {
   ASSERT_TRUE(p);
   EXPECT_EQ(p->substr(0, 4), "1:8:");
   EXPECT_TRUE(toml_prescan("s = \"\"\"a\\  \r\n\n   \xc2\xa7\"\"\"\n"));
+  // A backslash before a non-ASCII character, in either kind of basic string.
+  EXPECT_TRUE(toml_prescan("s = \"\"\"]\\\xef\xbb\xbe\"\"\"\n"));
+  EXPECT_TRUE(toml_prescan("s = \"a\\ \xc3\xa9\"\n"));
+  EXPECT_FALSE(toml_prescan("s = \"\\u00e9 \\\\ \xc3\xa9\"\n"));  // escapes, then é
 }
 
 }  // namespace
