@@ -76,7 +76,8 @@ def reference():
 
 
 def same_as_reference(ref, out):
-    for f in OUTPUTS:
+    vtk = [os.path.join("vtk", f) for f in sorted(os.listdir(os.path.join(ref, "vtk")))]
+    for f in OUTPUTS + ["paraview.pvd"] + vtk:
         a, b = os.path.join(ref, f), os.path.join(out, f)
         if not os.path.exists(b):
             fail(f"{b} is missing")
@@ -122,6 +123,9 @@ def test_kill():
     # production, the final outputs), then random moments.
     firsts = [f * seconds for f in (0.01, 0.1, 0.3, 0.45, 0.6, 0.9, 0.99)]
     firsts += [rng.uniform(0.0, 1.05 * seconds) for _ in range(3)]
+    # The sanitizer build (5 times slower) tries fewer: DEMIX_SAFETY_TRIALS.
+    trials = int(os.environ.get("DEMIX_SAFETY_TRIALS", len(firsts)))
+    firsts = firsts[::max(1, len(firsts) // trials)][:trials]
     for trial, first in enumerate(firsts):
         out = os.path.join(WORK, f"kill{trial}")
         shutil.rmtree(out, ignore_errors=True)

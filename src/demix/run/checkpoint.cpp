@@ -248,7 +248,8 @@ void check_structure(SimulationState& s, std::size_t wall_elements, std::size_t 
 
 std::string encode_checkpoint(const ScenarioSource& source, const Derived& derived,
                               const RunProgress& progress, const Simulation& sim,
-                              const PaperAnalysisState* analysis) {
+                              const PaperAnalysisState* analysis,
+                              const std::vector<VtkMoment>* vtk) {
   ByteWriter payload;
   {
     ByteWriter meta;
@@ -273,6 +274,16 @@ std::string encode_checkpoint(const ScenarioSource& source, const Derived& deriv
     describe_analysis(save, *analysis);
     put_section(payload, "analysis", a);
   }
+  if (vtk) {
+    ByteWriter v;
+    v.put<std::uint64_t>(vtk->size());
+    for (const VtkMoment& m : *vtk) {
+      v.put(m.time);
+      v.put_string(m.particles_file);
+      v.put_string(m.bodies_file);
+    }
+    put_section(payload, "vtk", v);
+  }
 
   ByteWriter file;
   file.put(kMagic);
@@ -287,8 +298,8 @@ std::string encode_checkpoint(const ScenarioSource& source, const Derived& deriv
 
 void write_checkpoint(const std::string& path, const ScenarioSource& source, const Derived& derived,
                       const RunProgress& progress, const Simulation& sim,
-                      const PaperAnalysisState* analysis) {
-  write_file_atomically(path, encode_checkpoint(source, derived, progress, sim, analysis));
+                      const PaperAnalysisState* analysis, const std::vector<VtkMoment>* vtk) {
+  write_file_atomically(path, encode_checkpoint(source, derived, progress, sim, analysis, vtk));
 }
 
 Checkpoint decode_checkpoint(std::string_view bytes, const std::string& name) {
@@ -339,6 +350,15 @@ Checkpoint decode_checkpoint(std::string_view bytes, const std::string& name) {
       } else if (tag == "analysis") {
         Load load{s};
         describe_analysis(load, c.analysis.emplace());
+      } else if (tag == "vtk") {
+        const auto count = s.get<std::uint64_t>();
+        if (count > s.remaining() / 24) damaged(name, "too many ParaView moments");
+        for (std::uint64_t k = 0; k < count; ++k) {
+          VtkMoment& m = c.vtk_moments.emplace_back();
+          m.time = s.get<double>();
+          m.particles_file = s.get_string();
+          m.bodies_file = s.get_string();
+        }
       } else {
         damaged(name, fmt::format("unknown section \"{}\"", tag));
       }
@@ -412,9 +432,9 @@ std::uint64_t Checkpointer::every(std::uint64_t unit) const {
 }
 
 void Checkpointer::write(const RunProgress& progress, const Simulation& sim,
-                         const PaperAnalysisState* analysis) {
+                         const PaperAnalysisState* analysis, const std::vector<VtkMoment>* vtk) {
   if (!enabled()) return;
-  write_checkpoint(path_, *source_, derived_, progress, sim, analysis);
+  write_checkpoint(path_, *source_, derived_, progress, sim, analysis, vtk);
   last_time_ = sim.time();
   written_ = true;
 }

@@ -11,7 +11,8 @@
 //   - the simulation: every Particles field (Particles::for_each_field), the
 //     neighbour lists with their tangential springs and reference positions,
 //     the rebuild counter and the clock (steps, time origin, frozen bodies);
-//   - the paper analysis' accumulators (PaperAnalysisState), when analysis runs.
+//   - the paper analysis' accumulators (PaperAnalysisState), when analysis runs;
+//   - the moments of the ParaView series written so far, when there is one.
 // No random generator runs after set-up (placement and the trajectory pick are
 // done before t = 0), so there is no generator state to keep.
 //
@@ -19,7 +20,7 @@
 //   magic "DEMIXCKP" (8 bytes) | u32 format version | u32 byte-order mark
 //   0x01020304 | u64 payload length | u64 FNV-1a 64 of the payload | payload
 // The payload is a sequence of sections (u64-length-prefixed tag, u64 length,
-// bytes): "meta", "run", "simulation" and optionally "analysis". A file that
+// bytes): "meta", "run", "simulation" and optionally "analysis" and "vtk". A file that
 // is short, foreign, of another version or byte order, or whose checksum or
 // structure does not match is refused with an InputError naming the file.
 //
@@ -36,6 +37,7 @@
 #include "demix/analysis/paper_analysis.hpp"
 #include "demix/engine/simulation.hpp"
 #include "demix/io/atomic_file.hpp"
+#include "demix/io/vtk.hpp"
 #include "demix/scenario/scenario.hpp"
 
 namespace demix {
@@ -104,6 +106,7 @@ struct Checkpoint {
   RunProgress progress;
   SimulationState simulation;
   std::optional<PaperAnalysisState> analysis;
+  std::vector<VtkMoment> vtk_moments;
 };
 
 /// Fingerprint of the derived values (dt, stiffness, damping, particle count,
@@ -113,12 +116,14 @@ std::uint64_t derived_fingerprint(const Derived& d);
 /// The checkpoint's bytes (the whole file).
 std::string encode_checkpoint(const ScenarioSource& source, const Derived& derived,
                               const RunProgress& progress, const Simulation& sim,
-                              const PaperAnalysisState* analysis);
+                              const PaperAnalysisState* analysis,
+                              const std::vector<VtkMoment>* vtk = nullptr);
 
 /// Writes a checkpoint to `path` atomically. Throws RunError on I/O failure.
 void write_checkpoint(const std::string& path, const ScenarioSource& source, const Derived& derived,
                       const RunProgress& progress, const Simulation& sim,
-                      const PaperAnalysisState* analysis);
+                      const PaperAnalysisState* analysis,
+                      const std::vector<VtkMoment>* vtk = nullptr);
 
 /// Decodes a checkpoint's bytes; `name` names the file in messages. Throws
 /// InputError for anything but a complete, intact checkpoint of this format.
@@ -151,8 +156,8 @@ class Checkpointer {
   std::uint64_t every(std::uint64_t unit) const;
 
   /// Writes a checkpoint of this state (no-op when disabled).
-  void write(const RunProgress& progress, const Simulation& sim,
-             const PaperAnalysisState* analysis);
+  void write(const RunProgress& progress, const Simulation& sim, const PaperAnalysisState* analysis,
+             const std::vector<VtkMoment>* vtk = nullptr);
 
   /// Removes the checkpoint (and a temporary left by a kill) of a completed run.
   void remove() const;

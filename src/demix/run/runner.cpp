@@ -16,6 +16,7 @@
 #include "demix/io/atomic_file.hpp"
 #include "demix/io/particle_csv.hpp"
 #include "demix/io/progress.hpp"
+#include "demix/io/vtk.hpp"
 #include "demix/run/checkpoint.hpp"
 #include "demix/run/stop_signal.hpp"
 #include "demix/scenario/scenario_json.hpp"
@@ -325,6 +326,15 @@ Json run(const Scenario& sc, const RunOptions& opt, Checkpoint* resume) {
     }
   };
 
+  // ParaView series (output.vtk_interval > 0): every vtk_every steps from t = 0.
+  std::optional<VtkSeries> vtk;
+  std::uint64_t vtk_every = 0;
+  if (sc.output.vtk_interval > 0.0) {
+    vtk.emplace(dir);
+    vtk_every =
+        std::max<std::uint64_t>(1, std::uint64_t(std::llround(sc.output.vtk_interval / d.dt)));
+  }
+
   const auto t_prod = Clock::now();
   const double wall_prod_before = prog.production_wall_seconds;
   const auto save = [&](std::uint64_t k) {
@@ -333,7 +343,8 @@ Json run(const Scenario& sc, const RunOptions& opt, Checkpoint* resume) {
     prog.timeseries_bytes = std::uint64_t(series.size());
     prog.production_wall_seconds = wall_prod_before + seconds_since(t_prod);
     prog.wall_seconds = wall_before + seconds_since(t_start);
-    checkpoints.write(prog, sim, analysis ? &analysis->state() : nullptr);
+    checkpoints.write(prog, sim, analysis ? &analysis->state() : nullptr,
+                      vtk ? &vtk->moments() : nullptr);
   };
   if (preparing) {
     write_particle_csv(path("particles_initial.csv"), sim.particles());
@@ -343,6 +354,7 @@ Json run(const Scenario& sc, const RunOptions& opt, Checkpoint* resume) {
     prog.overlap_sum = sim.mean_relative_overlap();
     prog.overlap_samples = 1;
     write_due_snapshots(0);
+    if (vtk) vtk->write(sim.particles(), sim.walls(), sim.time());
     prog.phase = RunProgress::Phase::kProduction;
     save(0);  // the end of the preparation
   } else {
@@ -352,6 +364,7 @@ Json run(const Scenario& sc, const RunOptions& opt, Checkpoint* resume) {
             fmt::format("{}: the checkpoint holds no analysis state", checkpoints.path()));
       restore_analysis(*analysis, std::move(*resume->analysis), checkpoints.path());
     }
+    if (vtk) vtk->restore(std::move(resume->vtk_moments));
     reopen_timeseries(series, path("timeseries.csv"), prog.timeseries_bytes);
   }
 
@@ -374,6 +387,7 @@ Json run(const Scenario& sc, const RunOptions& opt, Checkpoint* resume) {
       progress.update(sim.time(), double(k) * n);
     }
     write_due_snapshots(k);
+    if (vtk && k % vtk_every == 0) vtk->write(sim.particles(), sim.walls(), sim.time());
     if (sample && save_every && k % save_every == 0 && k < d.steps) save(k);
     if (const int sig = stop_signal(); sig && k < d.steps) {
       check_blow_up(sim, checkpoints.kept_note());
@@ -382,6 +396,10 @@ Json run(const Scenario& sc, const RunOptions& opt, Checkpoint* resume) {
     }
   }
   progress.finish();
+  if (vtk) {
+    vtk->finish();
+    summary["vtk_files"] = std::uint64_t(vtk->moments().size());
+  }
   const double prod_seconds = wall_prod_before + seconds_since(t_prod);
 
   // --- outputs ---
