@@ -63,16 +63,13 @@ def measures(path):
 
 
 def reference():
+    """The uninterrupted run, and its wall time in s."""
     ref = os.path.join(WORK, "reference")
-    if not os.path.exists(os.path.join(ref, "summary.json")):
-        t0 = time.time()
-        p = demix("run", SCENARIO, "--out", ref, "--quiet", "--overwrite", "--threads", "1")
-        if p.returncode != 0:
-            fail(f"reference run: exit {p.returncode}: {p.stderr}")
-        with open(os.path.join(ref, "seconds"), "w") as f:
-            f.write(str(time.time() - t0))
-    with open(os.path.join(ref, "seconds")) as f:
-        return ref, float(f.read())
+    t0 = time.time()
+    p = demix("run", SCENARIO, "--out", ref, "--quiet", "--overwrite", "--threads", "1")
+    if p.returncode != 0:
+        fail(f"reference run: exit {p.returncode}: {p.stderr}")
+    return ref, time.time() - t0
 
 
 def same_as_reference(ref, out):
