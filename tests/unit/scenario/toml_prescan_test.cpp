@@ -24,7 +24,16 @@ TEST(TomlPrescan, NonAsciiOutsideStringsIsRefusedWithItsPlace) {
   // A quote inside a malformed value does not open a string (found by the fuzzer).
   EXPECT_TRUE(toml_prescan("nt = 1_0ou_'\xce\x90\x8a'\n"));
   EXPECT_TRUE(toml_prescan("a = \"x\"'é'\n"));
-  EXPECT_FALSE(toml_prescan("a = [ # é\n  'é', \"é\",\n  { b = \"é\" } ]\nc.\"é\" = 1\n"));
+  EXPECT_FALSE(toml_prescan("a = [ # é\n  'é', \"é\",\n  { b = \"é\" } ]\n\"é\" = 1\n"));
+  EXPECT_TRUE(toml_prescan("a = [0.'é']\n"));  // a quote inside a number (the fuzzer)
+  EXPECT_FALSE(toml_prescan("c.\"é\" = 1\n[\"é\".x]\n[[y.'é']]\nz = {}\n"));  // quoted keys
+  EXPECT_TRUE(toml_prescan("a = 1='é'\n"));   // '=' inside a value: not a string
+  EXPECT_TRUE(toml_prescan("a = x{'é'}\n"));  // nor '{'
+  EXPECT_TRUE(toml_prescan("a\"é\" = 1\n"));  // a quote glued to a key: structure lost
+  // The paper's scenario, with a non-ASCII comment and string.
+  EXPECT_FALSE(
+      toml_prescan("# Džiugys\n[[body]]\nname = \"bär\"\nrectangles = [\n  { origin = "
+                   "[0.05, 0.0, 0.0], u = [0.0, 0.05, 0.0] },   # front\n]\n"));
 }
 
 TEST(TomlPrescan, LineEndingBackslashBeforeNonAsciiIsRefused) {
