@@ -297,9 +297,10 @@ Derived derive(const Scenario& sc, const Particles& p) {
       {"preparation.check_interval", sc.preparation.settle ? sc.preparation.check_interval : 0.0}};
   for (const auto& [key, span] : spans)
     if (span / d.dt > kMaxSteps)
-      throw InputError(fmt::format("{}: {}: {:g} s is {:.3g} steps of dt = {:.4g} s; the limit is "
-                                   "{:g} steps",
-                                   sc.file, key, span, span / d.dt, d.dt, kMaxSteps));
+      throw InputError(
+          fmt::format("{}: {}: {:g} s is {:.3g} steps of dt = {:.4g} s; the limit is "
+                      "{:g} steps",
+                      sc.file, key, span, span / d.dt, d.dt, kMaxSteps));
   d.sample_every =
       std::max<std::uint64_t>(1, std::uint64_t(std::llround(sc.output.sample_interval / d.dt)));
   d.steps = std::uint64_t(std::llround(sc.simulation.duration / d.dt));
