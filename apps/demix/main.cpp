@@ -13,7 +13,6 @@
 #include <filesystem>
 
 #include "demix/core/error.hpp"
-#include "demix/run/checkpoint.hpp"
 #include "demix/run/paper_study.hpp"
 #include "demix/run/runner.hpp"
 #include "demix/scenario/scenario_json.hpp"

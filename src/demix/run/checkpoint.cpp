@@ -14,34 +14,10 @@
 #include "demix/io/atomic_file.hpp"
 #include "demix/io/binary.hpp"
 #include "demix/scenario/scenario_json.hpp"
-#include "demix/scenario/toml_reader.hpp"
 
 namespace demix {
 
 namespace fs = std::filesystem;
-
-Scenario ScenarioSource::read() const {
-  return read_scenario_string(text, name, base_dir, overrides);
-}
-
-ScenarioSource load_scenario_source(const std::string& path,
-                                    const std::vector<std::string>& overrides) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw InputError(fmt::format("{}: no such scenario file", path));
-  if (fs::is_directory(path, ec))
-    throw InputError(fmt::format("{}: is a folder, not a scenario file", path));
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{}: cannot read the scenario file", path));
-  std::stringstream buf;
-  buf << in.rdbuf();
-  if (in.bad()) throw InputError(fmt::format("{}: cannot read the scenario file", path));
-  ScenarioSource s;
-  s.name = path;
-  s.base_dir = fs::absolute(fs::path(path)).parent_path().string();
-  s.text = buf.str();
-  s.overrides = overrides;
-  return s;
-}
 
 std::uint64_t derived_fingerprint(const Derived& d) {
   return fnv1a64(derived_json(d).dump());

@@ -39,27 +39,12 @@
 #include "demix/io/atomic_file.hpp"
 #include "demix/io/vtk.hpp"
 #include "demix/scenario/scenario.hpp"
+#include "demix/scenario/toml_reader.hpp"
 
 namespace demix {
 
 inline constexpr std::uint32_t kCheckpointVersion = 1;
 inline constexpr const char* kCheckpointFile = "checkpoint.bin";
-
-/// How the scenario of a run was given: enough to read it again, exactly.
-struct ScenarioSource {
-  std::string name;                    ///< the file as given on the command line (messages)
-  std::string base_dir;                ///< folder that relative paths resolve against
-  std::string text;                    ///< the TOML text as read at the start of the run
-  std::vector<std::string> overrides;  ///< --set section.key=value, in order
-
-  /// Reads the scenario from this source (as read_scenario_file would).
-  Scenario read() const;
-};
-
-/// Reads a scenario file's text, as read_scenario_file does (same checks and
-/// messages), keeping what a checkpoint needs to read it again.
-ScenarioSource load_scenario_source(const std::string& path,
-                                    const std::vector<std::string>& overrides = {});
 
 /// The runner's own progress and accumulators. Plain data.
 struct RunProgress {

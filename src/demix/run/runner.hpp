@@ -22,7 +22,7 @@ struct RunOptions {
   int threads = 0;         ///< OpenMP threads; 0 = the default
   bool quiet = false;      ///< no progress display
   bool overwrite = false;  ///< replace the outputs of an earlier run
-  /// How the scenario was given (checkpoint.hpp): kept in checkpoints, so
+  /// How the scenario was given (toml_reader.hpp): kept in checkpoints, so
   /// that `demix resume` reads it again. None: no checkpoints are written.
   const ScenarioSource* source = nullptr;
 };

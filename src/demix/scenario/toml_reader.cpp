@@ -595,7 +595,12 @@ Scenario read_scenario_string(std::string_view text, const std::string& name,
   return read(doc, origins, base_dir);
 }
 
-Scenario read_scenario_file(const std::string& path, const std::vector<std::string>& overrides) {
+Scenario ScenarioSource::read() const {
+  return read_scenario_string(text, name, base_dir, overrides);
+}
+
+ScenarioSource load_scenario_source(const std::string& path,
+                                    const std::vector<std::string>& overrides) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError(fmt::format("{}: no such scenario file", path));
   if (fs::is_directory(path, ec))
@@ -604,8 +609,17 @@ Scenario read_scenario_file(const std::string& path, const std::vector<std::stri
   if (!in) throw InputError(fmt::format("{}: cannot read the scenario file", path));
   std::stringstream buf;
   buf << in.rdbuf();
-  const std::string base = fs::absolute(fs::path(path)).parent_path().string();
-  return read_scenario_string(buf.str(), path, base, overrides);
+  if (in.bad()) throw InputError(fmt::format("{}: cannot read the scenario file", path));
+  ScenarioSource s;
+  s.name = path;
+  s.base_dir = fs::absolute(fs::path(path)).parent_path().string();
+  s.text = buf.str();
+  s.overrides = overrides;
+  return s;
+}
+
+Scenario read_scenario_file(const std::string& path, const std::vector<std::string>& overrides) {
+  return load_scenario_source(path, overrides).read();
 }
 
 }  // namespace demix

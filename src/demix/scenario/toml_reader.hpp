@@ -19,6 +19,24 @@ namespace demix {
 Scenario read_scenario_file(const std::string& path,
                             const std::vector<std::string>& overrides = {});
 
+/// How a scenario was given: enough to read it again, exactly (a run keeps
+/// it in its checkpoints, so that `demix resume` reads the same scenario
+/// even if the file has changed since).
+struct ScenarioSource {
+  std::string name;                    ///< the file as given on the command line (messages)
+  std::string base_dir;                ///< folder that relative paths resolve against
+  std::string text;                    ///< the TOML text as read
+  std::vector<std::string> overrides;  ///< --set section.key=value, in order
+
+  /// Reads the scenario from this source, as read_scenario_file does.
+  Scenario read() const;
+};
+
+/// Reads a scenario file's text (InputError if it is missing, a folder or
+/// unreadable); read_scenario_file(path, o) is load_scenario_source(path, o).read().
+ScenarioSource load_scenario_source(const std::string& path,
+                                    const std::vector<std::string>& overrides = {});
+
 /// Reads a scenario from text; `name` stands for the file in messages and
 /// `base_dir` anchors relative paths.
 Scenario read_scenario_string(std::string_view text, const std::string& name,
