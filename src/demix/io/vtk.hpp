@@ -55,6 +55,8 @@ class VtkSeries {
   /// Writes the complete collection.
   void finish();
   const std::vector<VtkMoment>& moments() const { return moments_; }
+  /// For checkpoints: continues the series of a resumed run.
+  void restore(std::vector<VtkMoment> moments) { moments_ = std::move(moments); }
   std::string collection_path() const;
 
  private:

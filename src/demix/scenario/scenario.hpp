@@ -95,6 +95,9 @@ struct Scenario {
     double sample_interval = 0.05;  ///< s
     std::vector<double> snapshots;  ///< times (s) of particles_t<time>.csv
     double vtk_interval = 0.0;      ///< s between ParaView files (vtk/, paraview.pvd); 0 = none
+    /// Simulated s between checkpoints (checkpoint.bin, for `demix resume`);
+    /// 0 = none at intervals (still at the start of each phase and on a signal).
+    double checkpoint_interval = 10.0;
   } output;
 };
 

@@ -123,6 +123,7 @@ Json scenario_json(const Scenario& sc) {
     s["sample_interval"] = sc.output.sample_interval;
     s["snapshots"] = numbers(sc.output.snapshots);
     s["vtk_interval"] = sc.output.vtk_interval;
+    s["checkpoint_interval"] = sc.output.checkpoint_interval;
   }
   return j;
 }

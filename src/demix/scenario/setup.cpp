@@ -148,6 +148,13 @@ void check_particles(const Scenario& sc, const Particles& p) {
     for (int axis = 0; axis < 3; ++axis) {
       const double c = p.x[i][axis];
       const char name = "xyz"[axis];
+      // Beyond an open face a particle may start anywhere sensible, but not
+      // so far that the extent of the bed overflows (1e308 m).
+      if (std::abs(c - 0.5 * L[axis]) > 1e3 * L[axis])
+        throw InputError(fmt::format(
+            "{}: particle {} is too far from the box ({} = {} m; centres must lie within 1000 "
+            "box sizes of it)",
+            file, p.id[i], name, c));
       const double gaps[2] = {c, L[axis] - c};
       for (int side = 0; side < 2; ++side) {
         if (!sc.domain.walls[2 * axis + side]) continue;
@@ -181,11 +188,43 @@ void check_particles(const Scenario& sc, const Particles& p) {
     }
 }
 
+/// Every mass and moment of inertia a positive, finite number: a radius so
+/// small (or large) that m = 4/3 pi r^3 rho or I = 2/5 m r^2 under- or
+/// overflows would give infinite accelerations, not an error.
+void check_masses(const Scenario& sc, const Particles& p) {
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const bool ok = std::isnormal(p.mass[i]) && std::isnormal(p.inv_mass[i]) &&
+                    std::isnormal(p.inv_inertia[i]) && std::isnormal(1.0 / p.inv_inertia[i]);
+    if (ok) continue;
+    const std::string what = fmt::format(
+        "radius {} m and density {} kg/m^3 give a mass of {} kg and a moment of inertia of {} "
+        "kg m^2, out of the range of numbers",
+        p.radius[i], sc.material.density, p.mass[i], 1.0 / p.inv_inertia[i]);
+    if (sc.particles.file.empty())
+      throw InputError(fmt::format("{}: particles.radius: {}", sc.file, what));
+    throw InputError(fmt::format("{}: particle {}: {}", sc.particles.file, p.id[i], what));
+  }
+}
+
 }  // namespace
 
 Particles make_particles(const Scenario& sc) {
-  if (sc.particles.file.empty()) return place_random(sc);
+  if (sc.particles.file.empty()) {
+    // The extreme radii first: placement divides by them.
+    Particles extremes;
+    for (double r : {sc.particles.radius_min, sc.particles.radius_max})
+      extremes.add(0, r, sc.material.density, {});
+    check_masses(sc, extremes);
+    const Vec3 L = sc.domain.size;
+    if (std::max({L.x, L.y, L.z}) / (2.0 * sc.particles.radius_max) > 1e9)
+      throw InputError(fmt::format(
+          "{}: particles.radius: the box is more than 1e9 particle diameters wide ({} m for "
+          "spheres of {} m)",
+          sc.file, std::max({L.x, L.y, L.z}), sc.particles.radius_max));
+    return place_random(sc);
+  }
   Particles p = read_particle_csv(sc.particles.file, sc.material.density);
+  check_masses(sc, p);
   check_particles(sc, p);
   return p;
 }
@@ -242,6 +281,26 @@ Derived derive(const Scenario& sc, const Particles& p) {
     const double interval = sc.output.sample_interval;
     d.dt = interval / std::ceil(interval / std::min(d.time_scale / d.auto_steps, stable_dt) - 1e-9);
   }
+  // Numbers out of range (a radius or a stiffness so extreme that the time
+  // scale underflows, a dt of 1e-300 s) stop here, not as a run of 1e300 steps.
+  if (!(std::isfinite(d.damping_rate) && d.time_scale > 0.0 && std::isfinite(d.time_scale) &&
+        d.dt > 0.0 && std::isfinite(d.dt)))
+    throw InputError(fmt::format(
+        "{}: the contact parameters are out of range ({} = {:.3g} s, damping rate {:.3g} 1/s, dt "
+        "= {:.3g} s): check material.youngs_modulus, material.density, the damping and the radii",
+        sc.file, d.time_scale_name, d.time_scale, d.damping_rate, d.dt));
+  constexpr double kMaxSteps = 1e12;
+  const std::pair<const char*, double> spans[] = {
+      {"simulation.duration", sc.simulation.duration},
+      {"output.sample_interval", sc.output.sample_interval},
+      {"preparation.max_time", sc.preparation.settle ? sc.preparation.max_time : 0.0},
+      {"preparation.check_interval", sc.preparation.settle ? sc.preparation.check_interval : 0.0}};
+  for (const auto& [key, span] : spans)
+    if (span / d.dt > kMaxSteps)
+      throw InputError(
+          fmt::format("{}: {}: {:g} s is {:.3g} steps of dt = {:.4g} s; the limit is "
+                      "{:g} steps",
+                      sc.file, key, span, span / d.dt, d.dt, kMaxSteps));
   d.sample_every =
       std::max<std::uint64_t>(1, std::uint64_t(std::llround(sc.output.sample_interval / d.dt)));
   d.steps = std::uint64_t(std::llround(sc.simulation.duration / d.dt));

@@ -13,6 +13,7 @@
 #include <toml++/toml.h>
 
 #include "demix/core/error.hpp"
+#include "demix/scenario/toml_prescan.hpp"
 
 namespace demix {
 
@@ -213,12 +214,14 @@ void apply_override(toml::table& doc, const std::string& text, Origins& origins)
   const std::string path = text.substr(0, eq), value = text.substr(eq + 1);
   const std::string origin = fmt::format("--set {}", text);
 
-  toml::table parsed;
-  try {
-    parsed = toml::parse("v = " + value, origin);
-  } catch (const toml::parse_error&) {
-    // Not a TOML value: take it as a bare string.
-    parsed = toml::table{{"v", value}};
+  // Not a TOML value (or one toml++ cannot read safely): take it as a bare string.
+  const std::string value_doc = "v = " + value;
+  toml::table parsed{{"v", value}};
+  if (!toml_prescan(value_doc)) {
+    try {
+      parsed = toml::parse(value_doc, origin);
+    } catch (const toml::parse_error&) {
+    }
   }
   toml::node& new_value = *parsed.get("v");
 
@@ -562,6 +565,7 @@ Scenario read(const toml::table& doc, const Origins& file, const std::string& ba
     for (double t : o.snapshots)
       if (t < 0) s.fail("snapshots", "times must be >= 0");
     o.vtk_interval = s.non_negative("vtk_interval", o.vtk_interval);
+    o.checkpoint_interval = s.non_negative("checkpoint_interval", o.checkpoint_interval);
     s.check_unknown();
   }
   root.check_unknown();
@@ -569,6 +573,8 @@ Scenario read(const toml::table& doc, const Origins& file, const std::string& ba
 }
 
 toml::table parse(std::string_view text, const std::string& name) {
+  if (const auto problem = toml_prescan(text))
+    throw InputError(fmt::format("{}:{}", name, *problem));
   try {
     return toml::parse(text, name);
   } catch (const toml::parse_error& e) {
@@ -589,7 +595,12 @@ Scenario read_scenario_string(std::string_view text, const std::string& name,
   return read(doc, origins, base_dir);
 }
 
-Scenario read_scenario_file(const std::string& path, const std::vector<std::string>& overrides) {
+Scenario ScenarioSource::read() const {
+  return read_scenario_string(text, name, base_dir, overrides);
+}
+
+ScenarioSource load_scenario_source(const std::string& path,
+                                    const std::vector<std::string>& overrides) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError(fmt::format("{}: no such scenario file", path));
   if (fs::is_directory(path, ec))
@@ -598,8 +609,17 @@ Scenario read_scenario_file(const std::string& path, const std::vector<std::stri
   if (!in) throw InputError(fmt::format("{}: cannot read the scenario file", path));
   std::stringstream buf;
   buf << in.rdbuf();
-  const std::string base = fs::absolute(fs::path(path)).parent_path().string();
-  return read_scenario_string(buf.str(), path, base, overrides);
+  if (in.bad()) throw InputError(fmt::format("{}: cannot read the scenario file", path));
+  ScenarioSource s;
+  s.name = path;
+  s.base_dir = fs::absolute(fs::path(path)).parent_path().string();
+  s.text = buf.str();
+  s.overrides = overrides;
+  return s;
+}
+
+Scenario read_scenario_file(const std::string& path, const std::vector<std::string>& overrides) {
+  return load_scenario_source(path, overrides).read();
 }
 
 }  // namespace demix

@@ -68,11 +68,14 @@ TEST(Determinism, VerletSameBitsForOneTwoThreeThreads) {
 
 #if defined(__x86_64__)
 TEST(Determinism, StepLeavesTheFloatingPointModeAlone) {
-  const unsigned before = _mm_getcsr();
+  // The control bits (rounding, masks, flush-to-zero, denormals-are-zero),
+  // not the sticky exception flags that any inexact operation raises.
+  const unsigned control = ~0x3Fu;
+  const unsigned before = _mm_getcsr() & control;
   Simulation sim(test::busy_particles(), test::busy_walls(), test::busy_config());
   for (int k = 0; k < 3; ++k)
     sim.step();
-  EXPECT_EQ(_mm_getcsr(), before);
+  EXPECT_EQ(_mm_getcsr() & control, before);
 }
 #endif
 
