@@ -9,6 +9,16 @@
 #include "demix/engine/flush_denormals.hpp"
 #include "demix/integrate/integrators.hpp"
 
+// "The loop's iterations do not depend on each other through memory": lets
+// g++ vectorise a kernel whose stores go to other arrays than its loads,
+// without run-time alias checks. (clang, used for the sanitizer build, gets
+// nothing: its equivalent warns wherever it cannot vectorise, as at -O1.)
+#if defined(__GNUC__) && !defined(__clang__)
+#define DEMIX_INDEPENDENT_ITERATIONS _Pragma("GCC ivdep")
+#else
+#define DEMIX_INDEPENDENT_ITERATIONS
+#endif
+
 namespace demix {
 
 void ForceWorkspace::Columns::reserve(std::size_t n, std::size_t columns) {
@@ -217,7 +227,7 @@ template <class Law>
   double* __restrict ratio = col(18);
   double* __restrict rfx = rf, * __restrict rfy = rf + rstride, * __restrict rfz = rf + 2 * rstride;
   double* __restrict rtx = rt, * __restrict rty = rt + rstride, * __restrict rtz = rt + 2 * rstride;
-#pragma GCC ivdep
+  DEMIX_INDEPENDENT_ITERATIONS
   for (std::size_t c = 0; c < nc; ++c) {
     const std::size_t i = bi[c], j = bj[c];
     const Vec3 d{dx[c], dy[c], dz[c]};
@@ -300,7 +310,7 @@ template <class Law>
   double* __restrict ax = col(13), * __restrict ay = col(14), * __restrict az = col(15);
   double* __restrict ox = col(16), * __restrict oy = col(17), * __restrict oz = col(18);
   double* __restrict ratio = col(19);
-#pragma GCC ivdep
+  DEMIX_INDEPENDENT_ITERATIONS
   for (std::size_t c = 0; c < nw; ++c) {
     const std::size_t i = bi[c];
     const Vec3 n{nx[c], ny[c], nz[c]};
