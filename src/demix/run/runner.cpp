@@ -59,7 +59,7 @@ void prepare_output_dir(const std::string& dir, bool overwrite) {
 
 /// Stops the run when the state is unphysical, naming the particle.
 /// `kept` tells where the last good checkpoint is.
-void check_blow_up(const Simulation& sim, const std::string& kept) {
+void check_blow_up(const Simulation& sim, double max_overlap, const std::string& kept) {
   const Particles& p = sim.particles();
   const auto fail = [&](const std::string& what) {
     throw RunError(
@@ -72,7 +72,7 @@ void check_blow_up(const Simulation& sim, const std::string& kept) {
     if (!is_finite(p.x[i]) || !is_finite(p.v[i]) || !is_finite(p.w[i]))
       fail(fmt::format("particle {} has a non-finite position or velocity", p.id[i]));
   const double seen = sim.last_forces().max_relative_overlap;
-  if (seen > 0.5) {
+  if (seen > max_overlap) {
     // Name the culprit (rare path: serial scans). The force pass saw the
     // state before the integrator's correction: report the deepest contact
     // now, or the fastest particle when nothing touches any more.
@@ -106,8 +106,10 @@ void check_blow_up(const Simulation& sim, const std::string& kept) {
         if (norm2(p.v[i]) > norm2(p.v[fastest])) fastest = i;
       who = fmt::format("particle {} moves at {:.3g} m/s", p.id[fastest], norm(p.v[fastest]));
     }
-    fail(fmt::format("a contact overlapped by {:.0f} % of a radius (limit 50 %); now {}",
-                     100.0 * seen, who));
+    fail(
+        fmt::format("a contact overlapped by {:.0f} % of a radius (limit {:g} %, "
+                    "simulation.max_overlap); now {}",
+                    100.0 * seen, 100.0 * max_overlap, who));
   }
 }
 
@@ -259,7 +261,7 @@ Json run(const Scenario& sc, const RunOptions& opt, Checkpoint* resume) {
       ++k;
       prog.max_overlap_run = std::max(prog.max_overlap_run, sim.last_forces().max_relative_overlap);
       if (k % check_every == 0) {
-        check_blow_up(sim, checkpoints.kept_note());
+        check_blow_up(sim, sc.simulation.max_overlap, checkpoints.kept_note());
         ke = sim.particles().kinetic_energy() / n;
         progress.update(sim.time(), double(k) * n);
         if (sim.time() >= sc.preparation.min_time && ke < sc.preparation.kinetic_energy) {
@@ -272,7 +274,7 @@ Json run(const Scenario& sc, const RunOptions& opt, Checkpoint* resume) {
       // resumed run then always takes a step before it reads last_forces(),
       // which a checkpoint does not hold.
       if (const int sig = stop_signal(); sig && k < max_steps) {
-        check_blow_up(sim, checkpoints.kept_note());
+        check_blow_up(sim, sc.simulation.max_overlap, checkpoints.kept_note());
         save(k);
         stopped(sig, sim, dir);
       }
@@ -374,10 +376,11 @@ Json run(const Scenario& sc, const RunOptions& opt, Checkpoint* resume) {
     sim.step();
     prog.max_overlap_sample =
         std::max(prog.max_overlap_sample, sim.last_forces().max_relative_overlap);
-    if (sim.last_forces().max_relative_overlap > 0.5) check_blow_up(sim, checkpoints.kept_note());
+    if (sim.last_forces().max_relative_overlap > sc.simulation.max_overlap)
+      check_blow_up(sim, sc.simulation.max_overlap, checkpoints.kept_note());
     const bool sample = k % d.sample_every == 0 || k == d.steps;
     if (sample) {
-      check_blow_up(sim, checkpoints.kept_note());
+      check_blow_up(sim, sc.simulation.max_overlap, checkpoints.kept_note());
       series.write(sampler.row(sim, prog.max_overlap_sample));
       series.flush();  // a row per sample: progress is visible, little is lost on a crash
       prog.overlap_sum += sim.mean_relative_overlap();
@@ -390,7 +393,7 @@ Json run(const Scenario& sc, const RunOptions& opt, Checkpoint* resume) {
     if (vtk && k % vtk_every == 0) vtk->write(sim.particles(), sim.walls(), sim.time());
     if (sample && save_every && k % save_every == 0 && k < d.steps) save(k);
     if (const int sig = stop_signal(); sig && k < d.steps) {
-      check_blow_up(sim, checkpoints.kept_note());
+      check_blow_up(sim, sc.simulation.max_overlap, checkpoints.kept_note());
       save(k);
       stopped(sig, sim, dir);
     }

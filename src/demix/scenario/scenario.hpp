@@ -25,6 +25,9 @@ struct Scenario {
     double duration = 200.0;   ///< production time, s
     std::optional<double> dt;  ///< s; empty = "auto" (t_c / 20)
     bool force_dt = false;     ///< accept dt > t_c / 10
+    /// Stop the run (blow-up, exit 3) when an overlap exceeds this fraction
+    /// of the smaller radius of a pair (of the radius against a wall).
+    double max_overlap = 0.5;
     IntegratorKind integrator = IntegratorKind::kGear6;
     std::uint64_t seed = 42;
     Vec3 gravity{0.0, -9.81, 0.0};  ///< m/s^2
@@ -142,9 +145,9 @@ struct Derived {
   /// 3.5 gamma_t); hertz_mindlin max(1, 3.5 kappa) c_n / m* at the largest
   /// overlap of the reference collision.
   double damping_rate = 0;
-  double damping_limit = 0;  ///< largest damping_rate x dt the integrator takes
-  double dt = 0;             ///< s
-  std::uint64_t steps = 0;   ///< production steps
+  double damping_limit = 0;               ///< largest damping_rate x dt the integrator takes
+  double dt = 0;                          ///< s
+  std::uint64_t steps = 0;                ///< production steps
   std::uint64_t sample_every = 1;         ///< steps between samples
   double radius_min = 0, radius_max = 0;  ///< of the actual particles, m
   std::size_t particle_count = 0;

@@ -19,6 +19,7 @@ Json scenario_json(const Scenario& sc) {
     s["duration"] = sc.simulation.duration;
     s["dt"] = sc.simulation.dt ? Json(*sc.simulation.dt) : Json("auto");
     s["force_dt"] = sc.simulation.force_dt;
+    s["max_overlap"] = sc.simulation.max_overlap;
     s["integrator"] = sc.simulation.integrator == IntegratorKind::kGear6 ? "gear6" : "verlet";
     s["seed"] = sc.simulation.seed;
     s["gravity"] = sc.simulation.gravity;

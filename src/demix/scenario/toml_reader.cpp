@@ -451,6 +451,9 @@ Scenario read(const toml::table& doc, const Origins& file, const std::string& ba
       }
     }
     o.force_dt = s.boolean("force_dt", o.force_dt);
+    o.max_overlap = s.positive("max_overlap", o.max_overlap);
+    if (o.max_overlap > 2.0)
+      s.fail("max_overlap", fmt::format("must be in (0, 2], got {}", o.max_overlap));
     o.integrator = s.choice("integrator", "gear6", {"gear6", "verlet"}) == "gear6"
                        ? IntegratorKind::kGear6
                        : IntegratorKind::kVerlet;
