@@ -26,6 +26,16 @@ if(DEMIX_SCENARIO_TESTS)
                        PROPERTIES LABELS scenario ENVIRONMENT OMP_NUM_THREADS=1)
 endif()
 
+# The Python of the script-driven suites: Debian's /usr/bin/python3, which
+# scripts/install-deps gives numpy, matplotlib and vtk. Never a python3 found
+# earlier on PATH (pyenv, a venv): it lacks those modules.
+set(DEMIX_PYTHON3 /usr/bin/python3)
+if(NOT EXISTS ${DEMIX_PYTHON3})
+  message(WARNING "${DEMIX_PYTHON3} not found (scripts/install-deps installs it): "
+                  "the script-driven test suites are not run")
+  unset(DEMIX_PYTHON3)
+endif()
+
 # Further suites (validation, bad inputs, CLI) add their own CMakeLists.
 file(GLOB DEMIX_TEST_SUBDIRS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/CMakeLists.txt)
 foreach(sub ${DEMIX_TEST_SUBDIRS})

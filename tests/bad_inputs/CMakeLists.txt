@@ -1,7 +1,6 @@
 # Bad inputs: every row of cases.txt is one test, run through the real demix
 # binary by check_case.py (exit code, message substring, a short message, no
 # crash). Add a case: a row in cases.txt and its <name>.toml (and .csv) here.
-find_program(DEMIX_PYTHON3 NAMES python3)
 if(NOT DEMIX_PYTHON3)
   message(WARNING "python3 not found: the bad-input tests are not run")
   return()

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Runs one row of cases.txt through the real demix binary and checks it.
 
 usage: check_case.py DEMIX CASES_DIR SCRATCH_DIR NAME

@@ -1,7 +1,6 @@
 # Runs that stop, are killed, blow up or cannot write, through the real demix
 # binary (run_safety.py): kill/resume at random moments, SIGINT and SIGTERM,
 # damaged checkpoints, blow-up, existing outputs, full and read-only disks.
-find_program(DEMIX_PYTHON3 NAMES python3)
 if(NOT DEMIX_PYTHON3)
   message(WARNING "python3 not found: the run-safety tests are not run")
   return()

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Tests of runs that are stopped, killed, blow up or cannot write, through the
 real demix binary.
 

@@ -1,7 +1,5 @@
 # Tests of the Python tools (tools/*.py), run with the system Python 3, which
 # scripts/install-deps provides with numpy and matplotlib.
-find_program(DEMIX_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
-find_program(DEMIX_PYTHON3 NAMES python3)
 if(DEMIX_PYTHON3)
   add_test(NAME tools.paper_figures
            COMMAND ${DEMIX_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_paper_figures.py)

@@ -3,13 +3,12 @@
 add_executable(demix_trace trace.cpp)
 target_link_libraries(demix_trace PRIVATE demix_lib)
 
-find_program(DEMIX_VALIDATION_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
-if(NOT DEMIX_VALIDATION_PYTHON)
+if(NOT DEMIX_PYTHON3)
   message(WARNING "python3 not found: the validation suite is not run")
   return()
 endif()
 # One CTest test per case, named validation.<case>.
-execute_process(COMMAND ${DEMIX_VALIDATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/validate.py --list
+execute_process(COMMAND ${DEMIX_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/validate.py --list
                 OUTPUT_VARIABLE demix_cases OUTPUT_STRIP_TRAILING_WHITESPACE
                 RESULT_VARIABLE demix_list_failed)
 if(demix_list_failed)
@@ -20,7 +19,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
 string(REPLACE "\n" ";" demix_cases "${demix_cases}")
 foreach(c ${demix_cases})
   add_test(NAME validation.${c}
-           COMMAND ${DEMIX_VALIDATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/validate.py
+           COMMAND ${DEMIX_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/validate.py
                    --demix $<TARGET_FILE:demix> --trace $<TARGET_FILE:demix_trace>
                    --work ${CMAKE_CURRENT_BINARY_DIR}/work --case ${c})
   set_tests_properties(validation.${c} PROPERTIES LABELS validation TIMEOUT 300)
@@ -28,7 +27,7 @@ endforeach()
 
 # docs/validation.md: the table of every case, expected against measured.
 add_custom_target(validation_doc
-  COMMAND ${DEMIX_VALIDATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/validate.py
+  COMMAND ${DEMIX_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/validate.py
           --demix $<TARGET_FILE:demix> --trace $<TARGET_FILE:demix_trace>
           --work ${CMAKE_CURRENT_BINARY_DIR}/work --all
           --markdown ${PROJECT_SOURCE_DIR}/docs/validation.md

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """The validation suite: runs each case of cases.py as a real scenario, with
 `demix run` (outputs: particles_final.csv, timeseries.csv) or, where per-step
 values are needed (peak overlap and force, contact duration), with

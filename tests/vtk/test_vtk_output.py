@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Runs a small scenario with output.vtk_interval and reads the ParaView
 files back with VTK (Debian's python3-vtk9): the .pvd's times, each .vtu's
 point count, ids, radii and time, the last .vtu against particles_final.csv,
