@@ -4,7 +4,7 @@
 //   demix run SCENARIO.toml [--out DIR] [--set k=v]... [--threads N] [--quiet] [--overwrite]
 //   demix validate SCENARIO.toml [--set k=v]...
 //   demix resume DIR [--threads N] [--quiet]
-//   demix paper [--out DIR] [--quick] [--quiet] [--overwrite] [--set k=v]...
+//   demix paper [--out DIR] [--quick] [--quiet] [--overwrite | --resume] [--set k=v]...
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
@@ -133,7 +133,13 @@ int main(int argc, char** argv) {
   paper_cmd->add_option("--set", paper.overrides,
                         "Override a scenario key in every run (repeatable)");
   paper_cmd->add_flag("--quiet", paper.quiet, "No progress display");
-  paper_cmd->add_flag("--overwrite", paper.overwrite, "Replace the outputs of an earlier study");
+  CLI::Option* paper_overwrite = paper_cmd->add_flag("--overwrite", paper.overwrite,
+                                                     "Replace the outputs of an earlier study");
+  paper_cmd
+      ->add_flag("--resume", paper.resume,
+                 "Continue a stopped or killed study from its runs' latest checkpoints "
+                 "(give the same options as the first time)")
+      ->excludes(paper_overwrite);
 
   try {
     app.parse(argc, argv);

@@ -8,14 +8,23 @@ bar moves 6 mm). It checks that each run folder has every file with every
 documented column, all values finite (NaN only where a size class is empty),
 that summary.json has the documented keys, and that the study wrote every
 figure, report.html and claims.json.
+
+Then the same study again, killed (SIGKILL to the whole process group) while
+its runs are under way, one run's checkpoint deleted as if it had been killed
+before its first one, and continued with `demix paper --resume`: every run's
+particles_final.csv and timeseries.csv are byte-identical to those of the
+uninterrupted study.
 """
 import csv
 import json
 import math
 import os
+import random
 import shutil
+import signal
 import subprocess
 import sys
+import time
 
 TIMESERIES = ("t,kinetic_energy,rotational_energy,contacts,max_relative_overlap,bar_displacement,"
               "Pi_x,Pi_y,Pi_z,Pi,y_small,y_large,y_all,H_PB,Y_small,Y_large,Y_all").split(",")
@@ -63,16 +72,85 @@ def check_csv(path, header):
     return rows
 
 
+RUNS = ("mu0.2", "mu0.5", "mu0.8")
+# The reduced case; checkpoints every 0.1 s of simulated time, so that a kill
+# finds them in the preparation and in the production.
+REDUCED = ["--quick", "--quiet",
+           "--set", "particles.count=300", "--set", "simulation.duration=0.6",
+           "--set", "output.snapshots=[0.5]", "--set", "preparation.min_time=0.3",
+           "--set", "preparation.max_time=0.3", "--set", "output.checkpoint_interval=0.1"]
+
+
+def read_bytes(path):
+    try:
+        with open(path, "rb") as f:
+            return f.read()
+    except OSError:
+        return None
+
+
+def check_kill_and_resume(demix, reference):
+    """Kills a second study while its runs are under way, then resumes it."""
+    out = reference + "_killed"
+    shutil.rmtree(out, ignore_errors=True)
+    rng = random.Random(7)
+    state, restarted, resumed = None, None, []
+    for attempt in range(5):
+        shutil.rmtree(out, ignore_errors=True)
+        p = subprocess.Popen([demix, "paper", "--out", out, *REDUCED], start_new_session=True)
+        deadline = time.monotonic() + 120
+        # Until every run has a checkpoint and two are in their production.
+        while time.monotonic() < deadline and p.poll() is None and not (
+                all(os.path.exists(os.path.join(out, m, "checkpoint.bin")) for m in RUNS)
+                and sum(os.path.exists(os.path.join(out, m, "particles_initial.csv"))
+                        for m in RUNS) >= 2):
+            time.sleep(0.01)
+        time.sleep(rng.uniform(0.0, 0.3))
+        os.killpg(p.pid, signal.SIGKILL)
+        p.wait()
+        state = {m: ("complete" if os.path.exists(os.path.join(out, m, "summary.json"))
+                     else "checkpoint" if os.path.exists(os.path.join(out, m, "checkpoint.bin"))
+                     else "nothing") for m in RUNS}
+        # particles_initial.csv is written once, at the end of the preparation:
+        # a run resumed in its production leaves it as it was.
+        initial = {m: os.stat(os.path.join(out, m, "particles_initial.csv")).st_mtime_ns
+                   for m in RUNS if state[m] == "checkpoint"
+                   and os.path.exists(os.path.join(out, m, "particles_initial.csv"))}
+        under_way = [m for m in RUNS if state[m] == "checkpoint"]
+        # One run as if killed before its first checkpoint (--resume starts it
+        # again): the least advanced one; the others are resumed.
+        if len(under_way) >= 2:
+            restarted = min(under_way, key=lambda m: m in initial)
+            resumed = [m for m in under_way if m != restarted and m in initial]
+            if resumed:
+                break
+    check(bool(resumed), f"kill/resume: no moment found with runs under way ({state})")
+    if not resumed:
+        return
+    os.remove(os.path.join(out, restarted, "checkpoint.bin"))
+    r = subprocess.run([demix, "paper", "--out", out, "--resume", *REDUCED])
+    check(r.returncode == 0, f"demix paper --resume exited with {r.returncode} (state {state})")
+    for m in RUNS:
+        for f in ("particles_final.csv", "timeseries.csv"):
+            a, b = read_bytes(os.path.join(reference, m, f)), read_bytes(os.path.join(out, m, f))
+            check(a is not None and a == b,
+                  f"kill/resume: {m}/{f} differs from the uninterrupted study "
+                  f"({state[m]} at the kill{', restarted' if m == restarted else ''})")
+    for m in resumed:
+        check(os.stat(os.path.join(out, m, "particles_initial.csv")).st_mtime_ns == initial[m],
+              f"kill/resume: {m} was started again, not resumed")
+    check(os.path.isfile(os.path.join(out, "report.html")), "kill/resume: no report.html")
+    print(f"kill/resume: state at the kill {state}; {restarted} restarted, {resumed} resumed")
+    shutil.rmtree(out, ignore_errors=True)
+
+
 def main():
     demix, out = sys.argv[1], sys.argv[2]
     shutil.rmtree(out, ignore_errors=True)
-    args = [demix, "paper", "--out", out, "--quick", "--quiet",
-            "--set", "particles.count=300", "--set", "simulation.duration=0.6",
-            "--set", "output.snapshots=[0.5]", "--set", "preparation.min_time=0.3",
-            "--set", "preparation.max_time=0.3"]
+    args = [demix, "paper", "--out", out, *REDUCED]
     r = subprocess.run(args)
     check(r.returncode == 0, f"demix paper exited with {r.returncode}")
-    for mu in ("mu0.2", "mu0.5", "mu0.8"):
+    for mu in RUNS:
         run = os.path.join(out, mu)
         rows = check_csv(os.path.join(run, "timeseries.csv"), TIMESERIES)
         check(len(rows) - 1 == 13, f"{run}: {len(rows) - 1} samples, expected 13 (t = 0, 0.05, ..., 0.6)")
@@ -88,6 +166,8 @@ def main():
         check(os.path.isfile(p) and os.path.getsize(p) > 1000, f"figure {fig} missing or empty")
     for f in ("report.html", "claims.json", "study.json"):
         check(os.path.isfile(os.path.join(out, f)), f"{f} missing")
+    if not failures:
+        check_kill_and_resume(demix, out)
     if failures:
         print("\n".join(failures[:30]))
         print(f"{len(failures)} failure(s)")

@@ -15,6 +15,7 @@
 #include "demix/io/atomic_file.hpp"
 #include "demix/io/json.hpp"
 #include "demix/io/progress.hpp"
+#include "demix/run/checkpoint.hpp"
 
 namespace demix {
 
@@ -30,12 +31,12 @@ struct Child {
   std::chrono::steady_clock::time_point start, end;
 };
 
-/// Starts `args` with stdout and stderr into `log`.
-pid_t spawn(const std::vector<std::string>& args, const std::string& log) {
+/// Starts `args` with stdout and stderr into `log` (appended to, or replaced).
+pid_t spawn(const std::vector<std::string>& args, const std::string& log, bool append = false) {
   const pid_t pid = ::fork();
   if (pid < 0) throw RunError(fmt::format("cannot start a run: fork failed"));
   if (pid == 0) {
-    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | (append ? O_APPEND : O_TRUNC), 0644);
     if (fd >= 0) {
       ::dup2(fd, STDOUT_FILENO);
       ::dup2(fd, STDERR_FILENO);
@@ -76,6 +77,34 @@ std::string mu_label(double mu) {
   return fmt::format("mu{:g}", mu);
 }
 
+/// Whether a run folder holds a run that can be continued or is complete.
+bool started(const std::string& dir) {
+  std::error_code ec;
+  return fs::exists(fs::path(dir) / kCheckpointFile, ec) ||
+         fs::exists(fs::path(dir) / "summary.json", ec);
+}
+
+/// `demix run` of one friction case into dir.
+std::vector<std::string> run_args(const PaperStudyOptions& opt, const std::string& dir, double mu) {
+  std::vector<std::string> args = {
+      opt.executable, "run", opt.scenario, "--out", dir,
+      "--threads",    "1",   "--quiet",    "--set", fmt::format("material.friction={}", mu)};
+  if (opt.quick) {
+    args.insert(args.end(), {"--set", fmt::format("simulation.duration={}", kQuickDuration),
+                             "--set", fmt::format("output.snapshots=[{}]", kQuickDuration)});
+  }
+  for (const auto& o : opt.overrides)
+    args.insert(args.end(), {"--set", o});
+  // Resuming, a folder without a checkpoint holds nothing worth keeping.
+  if (opt.overwrite || opt.resume) args.push_back("--overwrite");
+  return args;
+}
+
+/// `demix resume` of the run in dir (a complete run: returns at once).
+std::vector<std::string> resume_args(const PaperStudyOptions& opt, const std::string& dir) {
+  return {opt.executable, "resume", dir, "--threads", "1", "--quiet"};
+}
+
 }  // namespace
 
 int run_paper_study(const PaperStudyOptions& opt) {
@@ -83,26 +112,16 @@ int run_paper_study(const PaperStudyOptions& opt) {
   fs::create_directories(fs::path(opt.out_dir) / "logs", ec);
   if (ec) throw RunError(fmt::format("cannot create {}: {}", opt.out_dir, ec.message()));
   const bool show = !opt.quiet && Progress::stdout_is_terminal();
-  const double duration = opt.quick ? kQuickDuration : -1.0;
-
   std::vector<Child> runs;
   for (double mu : opt.frictions) {
     Child c;
     c.mu = mu;
     c.dir = (fs::path(opt.out_dir) / mu_label(mu)).string();
     c.log = (fs::path(opt.out_dir) / "logs" / (mu_label(mu) + ".log")).string();
-    std::vector<std::string> args = {
-        opt.executable, "run", opt.scenario, "--out", c.dir,
-        "--threads",    "1",   "--quiet",    "--set", fmt::format("material.friction={}", mu)};
-    if (opt.quick) {
-      args.insert(args.end(), {"--set", fmt::format("simulation.duration={}", duration), "--set",
-                               fmt::format("output.snapshots=[{}]", duration)});
-    }
-    for (const auto& o : opt.overrides)
-      args.insert(args.end(), {"--set", o});
-    if (opt.overwrite) args.push_back("--overwrite");
+    std::vector<std::string> args =
+        opt.resume && started(c.dir) ? resume_args(opt, c.dir) : run_args(opt, c.dir, mu);
     c.start = std::chrono::steady_clock::now();
-    c.pid = spawn(args, c.log);
+    c.pid = spawn(args, c.log, opt.resume);
     runs.push_back(c);
   }
   if (!opt.quiet)
@@ -144,6 +163,7 @@ int run_paper_study(const PaperStudyOptions& opt) {
   Json study = Json::object();
   study["scenario"] = opt.scenario;
   study["quick"] = opt.quick;
+  study["resumed"] = opt.resume;  // then wall_seconds counts this part only
   Json jr = Json::array();
   bool ok = true;
   for (const Child& c : runs) {
@@ -159,7 +179,14 @@ int run_paper_study(const PaperStudyOptions& opt) {
   study["wall_seconds"] =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   write_file_atomically((fs::path(opt.out_dir) / "study.json").string(), study.dump());
-  if (!ok) return kExitFailure;
+  if (!ok) {
+    if (!opt.quiet)
+      fmt::print(stderr,
+                 "runs stopped or failed; to continue from their latest checkpoints: "
+                 "demix paper --out {} --resume (with the same options)\n",
+                 opt.out_dir);
+    return kExitFailure;
+  }
 
   // Figures and report.
   std::vector<std::string> fig = {"/usr/bin/python3", opt.figures_script, opt.out_dir};

@@ -16,6 +16,10 @@ struct PaperStudyOptions {
   bool quick = false;  ///< a short study for a first look
   bool quiet = false;
   bool overwrite = false;
+  /// Continue a stopped or killed study: runs with a checkpoint are resumed
+  /// (`demix resume`), complete runs kept, runs that never reached their
+  /// first checkpoint started again. Give the same options as the first time.
+  bool resume = false;
   std::vector<std::string> overrides;  ///< extra --set for every run
   std::string executable;              ///< this program (for the child runs)
   std::string figures_script;          ///< tools/paper_figures.py
