@@ -161,6 +161,9 @@ def main():
         for k in SUMMARY_KEYS:
             check(k in summary, f"{run}/summary.json: no key {k}")
         check(summary["scenario"]["material"]["friction"] == float(mu[2:]), f"{run}: wrong friction")
+        check(os.path.abspath(summary["scenario"]["output"]["dir"]) == os.path.abspath(run),
+              f"{run}/summary.json: output.dir {summary['scenario']['output']['dir']!r} is not the "
+              "folder the run wrote")
     for fig in FIGURES:
         p = os.path.join(out, "figures", fig)
         check(os.path.isfile(p) and os.path.getsize(p) > 1000, f"figure {fig} missing or empty")

@@ -222,7 +222,11 @@ Json run(const Scenario& sc, const RunOptions& opt, Checkpoint* resume) {
 
   Json summary = Json::object();
   summary["demix_version"] = DEMIX_VERSION;
-  summary["scenario"] = scenario_json(sc);
+  {
+    Scenario echoed = sc;  // the folder written to, which --out may have changed
+    echoed.output.dir = dir;
+    summary["scenario"] = scenario_json(echoed);
+  }
   Json derived = derived_json(d);
   summary["derived"] = derived;
   summary["contact_time"] = d.contact_time;
