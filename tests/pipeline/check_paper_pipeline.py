@@ -111,11 +111,19 @@ def check_kill_and_resume(demix, reference):
         state = {m: ("complete" if os.path.exists(os.path.join(out, m, "summary.json"))
                      else "checkpoint" if os.path.exists(os.path.join(out, m, "checkpoint.bin"))
                      else "nothing") for m in RUNS}
-        # particles_initial.csv is written once, at the end of the preparation:
-        # a run resumed in its production leaves it as it was.
-        initial = {m: os.stat(os.path.join(out, m, "particles_initial.csv")).st_mtime_ns
-                   for m in RUNS if state[m] == "checkpoint"
-                   and os.path.exists(os.path.join(out, m, "particles_initial.csv"))}
+        # particles_initial.csv is written once, at the end of the preparation,
+        # just before its checkpoint: a run resumed from that checkpoint or a
+        # later one leaves it as it was. (A kill between the two resumes from
+        # a checkpoint of the preparation, which writes it again.)
+        initial = {}
+        for m in RUNS:
+            f = os.path.join(out, m, "particles_initial.csv")
+            c = os.path.join(out, m, "checkpoint.bin")
+            try:
+                if state[m] == "checkpoint" and os.stat(c).st_mtime_ns >= os.stat(f).st_mtime_ns:
+                    initial[m] = os.stat(f).st_mtime_ns
+            except OSError:
+                pass
         under_way = [m for m in RUNS if state[m] == "checkpoint"]
         # One run as if killed before its first checkpoint (--resume starts it
         # again): the least advanced one; the others are resumed.
