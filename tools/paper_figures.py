@@ -572,13 +572,16 @@ def spectral_check(run, column):
             ratio is not None and ratio >= PEAK_RATIO_MIN, ratio is not None)
 
 
-def max_cell_speed(run, plane):
-    """(max speed over reliable cells, a, b of that cell) or None."""
+def max_cell_speed(run, plane, b_above=None):
+    """(max speed over reliable cells, a, b of that cell) or None; with
+    b_above, only over the cells whose centre's b coordinate exceeds it."""
     data = plane_field(run, plane)
     if data is None:
         return None
     a, b, va, vb, count, _ = data
     sel = reliable_cells(count)
+    if b_above is not None:
+        sel = sel & (b > b_above)
     if not sel.any():
         return None
     speed = np.where(sel, np.hypot(va, vb), -1.0)
@@ -725,6 +728,12 @@ def evaluate_claims(runs):
             entry["xy_max_at_m"] = [xy[1], xy[2]]
             entry["xy_max_distance_to_bar_edge_path_m"] = distance_to_segment(
                 (xy[1], xy[2]), edge[:2], path_end[:2])
+            # For information: the cells the bar sweeps (below its top) hold
+            # particles only part of the time, which then move with the bar.
+            above = max_cell_speed(r, "xy", b_above=float(edge[1]))
+            if above:
+                entry["max_speed_xy_above_bar_m_s"] = above[0]
+                entry["xy_max_above_bar_at_m"] = [above[1], above[2]]
         speeds[key[r]] = entry
     e = speeds.get(key[fr], {}) if fr else {}
     vxy, dist, vxz = (e.get("max_speed_xy_m_s"), e.get("xy_max_distance_to_bar_edge_path_m"),
@@ -738,7 +747,10 @@ def evaluate_claims(runs):
           f"is within {EDGE_DISTANCE_MAX:g} m of the path of the bar's leading top edge"
           if fr else "no runs",
           speeds, vxy is not None and dist is not None and
-          XY_SPEED_RANGE[0] <= vxy <= XY_SPEED_RANGE[1] and dist <= EDGE_DISTANCE_MAX)
+          XY_SPEED_RANGE[0] <= vxy <= XY_SPEED_RANGE[1] and dist <= EDGE_DISTANCE_MAX,
+          "the cells below the bar's top are swept by it: particles are there only part of "
+          "the time and then move with the bar; max_speed_xy_above_bar_m_s (cells above the "
+          "bar's top) is given for comparison, not judged")
     claim("C9", "Time-averaged velocities in the x-z plane are less intense, ~2-3e-4 m/s",
           f"for the μ = {fr.mu:g} run: the largest x-z cell speed ({cell_rule}) lies in "
           f"[{XZ_SPEED_RANGE[0]:g}, {XZ_SPEED_RANGE[1]:g}] m/s and below the x-y maximum"

@@ -88,6 +88,11 @@ def main():
         check(data["quick"] is False and "Shortened run" not in report, "good: not flagged quick")
         check(abs(claims["C6"]["measured"]["mu=0.5"]["P_B"] - 6.5e-4) < 1e-4,
               "good: P_B of mu = 0.5 read from summary.json")
+        c8 = claims["C8"]["measured"]["mu=0.5"]
+        check(c8.get("max_speed_xy_above_bar_m_s") is not None
+              and c8["max_speed_xy_above_bar_m_s"] <= c8["max_speed_xy_m_s"]
+              and c8["xy_max_above_bar_at_m"][1] > 0.05,
+              f"good: C8 gives the largest x-y speed above the bar's top (y > 0.05 m): {c8}")
 
         # 2. Quick data with C1, C4, C6, C9 broken; too short for C3, C7.
         bad = os.path.join(tmp, "bad")
