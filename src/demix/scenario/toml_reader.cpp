@@ -29,6 +29,14 @@ struct Origins {
   std::map<std::string, std::string> overrides;
 };
 
+/// A number node's value as a double. An integer becomes the nearest double
+/// (toml++'s value<double>() refuses integers it cannot represent exactly,
+/// such as 7777777777777777770).
+double as_double(const toml::node& n) {
+  if (const auto* i = n.as_integer()) return static_cast<double>(i->get());
+  return n.as_floating_point()->get();
+}
+
 /// Where a node came from, for messages: "file:line" or "--set ...".
 std::string where(const toml::node* n, const Origins& o, const std::string& key) {
   for (const auto& [k, text] : o.overrides)
@@ -89,7 +97,7 @@ class Section {
     const toml::node* n = node(key);
     if (!n) return std::nullopt;
     if (!n->is_number()) fail(key, fmt::format("must be a number, got {}", type_name(*n)));
-    const double v = n->value<double>().value();
+    const double v = as_double(*n);
     if (!std::isfinite(v)) fail(key, "must be a finite number");
     return v;
   }
@@ -157,7 +165,7 @@ class Section {
     for (const toml::node& e : *a) {
       if (!e.is_number())
         fail(key, fmt::format("must be an array of numbers, has {}", type_name(e)));
-      const double v = e.value<double>().value();
+      const double v = as_double(e);
       if (!std::isfinite(v)) fail(key, "must hold finite numbers");
       out.push_back(v);
     }
