@@ -69,6 +69,17 @@ JUMP_NOTE = ("; tolerance of the worst phase: the damping force jumps from 0 to 
              "in a step (measured: +-2 % at dt = t_c/35, +-0.5 % at a quarter of that)")
 
 
+def elastic_hertz_checks(ref, src, restitution):
+    """Chung & Ooi tests 1 and 2: the elastic impact's peaks and duration
+    against Hertz theory (ref), and e = 1 (measured as `restitution`)."""
+    return [
+        Check("largest overlap", "m", "max_overlap", ref["max_overlap"], 0.002, src),
+        Check("largest normal force", "N", "max_force", ref["max_force"], 0.002, src),
+        Check("contact duration", "s", "contact_time", ref["contact_time"], 0.002, src),
+        Check("restitution", "", restitution, 1.0, 1e-3, "elastic: e = 1" + GEAR_NOTE, True),
+    ]
+
+
 def chung_ooi_1(sc):
     m = sc.material
     r = sc.particles[0]["radius"]
@@ -76,12 +87,7 @@ def chung_ooi_1(sc):
     speed = abs(sc.particles[0]["vx"] - sc.particles[1]["vx"])
     ref = hertz_impact(e_star, 0.5 * r, 0.5 * sphere_mass(r, m["density"]), speed)
     src = HERTZ + ", two identical spheres: E* = E/(2(1-nu^2)), R* = r/2, m* = m/2"
-    return [
-        Check("largest overlap", "m", "max_overlap", ref["max_overlap"], 0.002, src),
-        Check("largest normal force", "N", "max_force", ref["max_force"], 0.002, src),
-        Check("contact duration", "s", "contact_time", ref["contact_time"], 0.002, src),
-        Check("restitution", "", "restitution_pair", 1.0, 1e-3, "elastic: e = 1" + GEAR_NOTE, True),
-    ]
+    return elastic_hertz_checks(ref, src, "restitution_pair")
 
 
 def chung_ooi_2(sc):
@@ -90,12 +96,7 @@ def chung_ooi_2(sc):
     e_star = m["youngs_modulus"] / (1.0 - m["poisson_ratio"] ** 2)
     ref = hertz_impact(e_star, p["radius"], sphere_mass(p["radius"], m["density"]), abs(p["vy"]))
     src = HERTZ + ", sphere on a rigid plane: E* = E/(1-nu^2), R* = r, m* = m"
-    return [
-        Check("largest overlap", "m", "max_overlap", ref["max_overlap"], 0.002, src),
-        Check("largest normal force", "N", "max_force", ref["max_force"], 0.002, src),
-        Check("contact duration", "s", "contact_time", ref["contact_time"], 0.002, src),
-        Check("restitution", "", "restitution_wall", 1.0, 1e-3, "elastic: e = 1" + GEAR_NOTE, True),
-    ]
+    return elastic_hertz_checks(ref, src, "restitution_wall")
 
 
 HERTZ_E_SOURCE = ("Chung & Ooi (2011) test 3: output e = input e (the law is calibrated for e "

@@ -335,6 +335,29 @@ template <class Law>
   }
 }
 
+/// Adds the law's outputs for the n contacts listed in c (from column out:
+/// force (3), arm n x F (3), spring out (3), overlap ratio (1)) to the sums of
+/// their rows, in list order, and stores their springs. Returns the largest
+/// overlap ratio (0 for none).
+double add_to_rows(Particles& p, ForceWorkspace::Columns& c, std::size_t out, std::size_t n,
+                   const std::uint32_t* rows, const std::uint32_t* entries,
+                   std::vector<Vec3>& springs) {
+  static_assert(Block::kPairOut + 10 == Block::kPairColumns &&
+                Block::kWallOut + 10 == Block::kWallColumns);
+  const double* o[10];
+  for (std::size_t k = 0; k < 10; ++k)
+    o[k] = c.column(out + k);
+  double max_rel = 0.0;
+  for (std::size_t q = 0; q < n; ++q) {
+    const std::uint32_t i = rows[q];
+    p.force[i] += Vec3{o[0][q], o[1][q], o[2][q]};
+    p.torque[i] -= Vec3{o[3][q], o[4][q], o[5][q]};
+    springs[entries[q]] = Vec3{o[6][q], o[7][q], o[8][q]};
+    max_rel = std::max(max_rel, o[9][q]);
+  }
+  return max_rel;
+}
+
 template <class Law>
 ForceStats compute(const Law& law, Particles& p, NeighborSearch& nb, const WallSet& walls,
                    const Vec3& gravity, double dt, ForceWorkspace& ws, ForcesDone done) {
@@ -376,22 +399,10 @@ ForceStats compute(const Law& law, Particles& p, NeighborSearch& nb, const WallS
       // length the branch predictor would have to guess).
       for (std::uint32_t i = i0; i < i1; ++i)
         p.force[i] = p.torque[i] = Vec3{};
-      const auto pc = [&](std::size_t k) { return b.pair.column(k); };
-      for (std::size_t c = 0; c < nc; ++c) {
-        const std::uint32_t i = b.pair_i[c];
-        p.force[i] += Vec3{pc(9)[c], pc(10)[c], pc(11)[c]};
-        p.torque[i] -= Vec3{pc(12)[c], pc(13)[c], pc(14)[c]};
-        pl.spring[b.pair_entry[c]] = Vec3{pc(15)[c], pc(16)[c], pc(17)[c]};
-        max_rel = std::max(max_rel, pc(18)[c]);
-      }
-      const auto wc = [&](std::size_t k) { return b.wall.column(k); };
-      for (std::size_t q = 0; q < nw; ++q) {
-        const std::uint32_t i = b.wall_i[q];
-        p.force[i] += Vec3{wc(10)[q], wc(11)[q], wc(12)[q]};
-        p.torque[i] -= Vec3{wc(13)[q], wc(14)[q], wc(15)[q]};
-        wl.spring[b.wall_entry[q]] = Vec3{wc(16)[q], wc(17)[q], wc(18)[q]};
-        max_rel = std::max(max_rel, wc(19)[q]);
-      }
+      max_rel = std::max(max_rel, add_to_rows(p, b.pair, Block::kPairOut, nc, b.pair_i.data(),
+                                              b.pair_entry.data(), pl.spring));
+      max_rel = std::max(max_rel, add_to_rows(p, b.wall, Block::kWallOut, nw, b.wall_i.data(),
+                                              b.wall_entry.data(), wl.spring));
     }
 
     // Gather the reactions in the fixed order of the transposed list (the

@@ -100,12 +100,14 @@ class ForceWorkspace {
     /// / smaller radius (1).
     Columns pair;
     static constexpr std::size_t kPairColumns = 19;
+    static constexpr std::size_t kPairOut = 9;  ///< first output column (force)
     std::vector<std::uint32_t> wall_i, wall_entry;
     /// Per wall contact: normal (3), overlap (1), wall velocity (3), spring
     /// in (3), then force (3), arm n x F (3), spring out (3), overlap /
     /// radius (1).
     Columns wall;
     static constexpr std::size_t kWallColumns = 20;
+    static constexpr std::size_t kWallOut = 10;  ///< first output column (force)
     void reserve_pairs(std::size_t n);
     void reserve_walls(std::size_t n);
   };

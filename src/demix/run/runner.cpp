@@ -203,6 +203,9 @@ Json run(const Scenario& sc, const RunOptions& opt, Checkpoint* resume) {
   Simulation sim(std::move(particles), make_walls(sc), make_config(sc, d));
   const double n = double(sim.particles().size());
   Checkpointer checkpoints(dir, opt.source, d, sc.output.checkpoint_interval);
+  const auto blow_up_check = [&] {
+    check_blow_up(sim, sc.simulation.max_overlap, checkpoints.kept_note());
+  };
   RunProgress prog;
   if (resume) {
     if (resume->derived_fingerprint != derived_fingerprint(d))
@@ -265,7 +268,7 @@ Json run(const Scenario& sc, const RunOptions& opt, Checkpoint* resume) {
       ++k;
       prog.max_overlap_run = std::max(prog.max_overlap_run, sim.last_forces().max_relative_overlap);
       if (k % check_every == 0) {
-        check_blow_up(sim, sc.simulation.max_overlap, checkpoints.kept_note());
+        blow_up_check();
         ke = sim.particles().kinetic_energy() / n;
         progress.update(sim.time(), double(k) * n);
         if (sim.time() >= sc.preparation.min_time && ke < sc.preparation.kinetic_energy) {
@@ -278,7 +281,7 @@ Json run(const Scenario& sc, const RunOptions& opt, Checkpoint* resume) {
       // resumed run then always takes a step before it reads last_forces(),
       // which a checkpoint does not hold.
       if (const int sig = stop_signal(); sig && k < max_steps) {
-        check_blow_up(sim, sc.simulation.max_overlap, checkpoints.kept_note());
+        blow_up_check();
         save(k);
         stopped(sig, sim, dir);
       }
@@ -380,11 +383,10 @@ Json run(const Scenario& sc, const RunOptions& opt, Checkpoint* resume) {
     sim.step();
     prog.max_overlap_sample =
         std::max(prog.max_overlap_sample, sim.last_forces().max_relative_overlap);
-    if (sim.last_forces().max_relative_overlap > sc.simulation.max_overlap)
-      check_blow_up(sim, sc.simulation.max_overlap, checkpoints.kept_note());
+    if (sim.last_forces().max_relative_overlap > sc.simulation.max_overlap) blow_up_check();
     const bool sample = k % d.sample_every == 0 || k == d.steps;
     if (sample) {
-      check_blow_up(sim, sc.simulation.max_overlap, checkpoints.kept_note());
+      blow_up_check();
       series.write(sampler.row(sim, prog.max_overlap_sample));
       series.flush();  // a row per sample: progress is visible, little is lost on a crash
       prog.overlap_sum += sim.mean_relative_overlap();
@@ -397,7 +399,7 @@ Json run(const Scenario& sc, const RunOptions& opt, Checkpoint* resume) {
     if (vtk && k % vtk_every == 0) vtk->write(sim.particles(), sim.walls(), sim.time());
     if (sample && save_every && k % save_every == 0 && k < d.steps) save(k);
     if (const int sig = stop_signal(); sig && k < d.steps) {
-      check_blow_up(sim, sc.simulation.max_overlap, checkpoints.kept_note());
+      blow_up_check();
       save(k);
       stopped(sig, sim, dir);
     }
