@@ -91,10 +91,10 @@ BENCHMARK(BM_NeighborRebuild)->Arg(1)->Arg(10);
 void BM_Gear6(benchmark::State& state) {
   Simulation sim = settled_simulation();
   Particles& p = sim.particles();
-  const double dt = sim.config().dt, inv_dt = 1.0 / dt;
+  const Gear6 gear(sim.config().dt);
   for (auto _ : state) {
-    gear6::predict_range(p, 0, p.size(), dt, inv_dt);
-    gear6::correct_range(p, 0, p.size(), dt, inv_dt);
+    gear.predict(p, ParticleRange{0, p.size()});
+    gear.correct(p, ParticleRange{0, p.size()});
     benchmark::ClobberMemory();
   }
   state.SetItemsProcessed(std::int64_t(state.iterations()) * std::int64_t(p.size()));

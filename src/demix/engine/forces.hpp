@@ -5,7 +5,9 @@
 #include <vector>
 
 #include "demix/contact/laws.hpp"
+#include "demix/engine/force_workspace.hpp"
 #include "demix/geometry/walls.hpp"
+#include "demix/integrate/range.hpp"
 #include "demix/neighbor/neighbor_list.hpp"
 #include "demix/particles/particles.hpp"
 
@@ -78,69 +80,17 @@ void for_each_wall_entry(const Particles& p, std::uint32_t i, const WallList& wl
   }
 }
 
-/// Scratch of the force pass, kept from step to step so that the step loop
-/// does not allocate once it has warmed up. It holds nothing a checkpoint
-/// needs: every pass overwrites what it reads.
-class ForceWorkspace {
- public:
-  /// A growable structure of arrays: `columns` arrays of doubles of equal
-  /// length, plus index columns.
-  struct Columns {
-    std::vector<double> data;
-    std::size_t capacity = 0;
-    void reserve(std::size_t n, std::size_t columns);
-    double* column(std::size_t k) { return data.data() + k * capacity; }
-  };
-  /// One thread's buffers for one block of rows: its touching pairs and wall
-  /// contacts, listed in order, with what the contact law returned for each.
-  struct Block {
-    std::vector<std::uint32_t> pair_i, pair_j, pair_entry;
-    /// Per touching pair: x_i - x_j (3), its square norm, r_i, r_j, spring
-    /// in (3), then force on i (3), arm_i n x F (3), spring out (3), overlap
-    /// / smaller radius (1).
-    Columns pair;
-    static constexpr std::size_t kPairColumns = 19;
-    static constexpr std::size_t kPairOut = 9;  ///< first output column (force)
-    std::vector<std::uint32_t> wall_i, wall_entry;
-    /// Per wall contact: normal (3), overlap (1), wall velocity (3), spring
-    /// in (3), then force (3), arm n x F (3), spring out (3), overlap /
-    /// radius (1).
-    Columns wall;
-    static constexpr std::size_t kWallColumns = 20;
-    static constexpr std::size_t kWallOut = 10;  ///< first output column (force)
-    void reserve_pairs(std::size_t n);
-    void reserve_walls(std::size_t n);
-  };
-  /// Buffers of thread t (grown when more threads run).
-  Block& block(int t) { return blocks_[std::size_t(t)]; }
-  void ensure_threads(int n);
-  /// Bytes held (capacities).
-  std::size_t memory_bytes() const;
-  /// Frees every buffer (the next pass allocates them again): the step does
-  /// it before a list rebuild, so that the two peaks of memory do not add.
-  void release();
-
-  /// The reactions on the second particle of the touching pairs, force (3)
-  /// and torque (3), one slot per pair: the pairs of the block of rows that
-  /// starts at entry e0 take slots e0, e0 + 1, ...; slot `entries` stays
-  /// zero. slot[e] is the slot of entry e, the zero one if it does not touch.
-  Columns reaction;
-  std::vector<std::uint32_t> slot;
-  void reserve_entries(std::size_t entries);
-
- private:
-  std::vector<Block> blocks_;
+/// What the force pass runs on each block of particles as soon as their
+/// forces are final, inside its parallel loop while their data are in cache:
+/// an integrator (its correct()), or NoCorrection.
+template <class C>
+concept Corrector = requires(const C& c, Particles& p, ParticleRange r) {
+  c.correct(p, r);
 };
 
-/// Work to do on particles [begin, end) as soon as their forces are final,
-/// inside the force pass's parallel loop, while their data are in cache (the
-/// integrator's corrector). A function pointer and its context: no allocation.
-struct ForcesDone {
-  void (*call)(void* context, std::size_t begin, std::size_t end) = nullptr;
-  void* context = nullptr;
-  void operator()(std::size_t begin, std::size_t end) const {
-    if (call) call(context, begin, end);
-  }
+/// Forces only.
+struct NoCorrection {
+  void correct(Particles&, ParticleRange) const {}
 };
 
 /// Computes p.force and p.torque from all contacts (neighbour lists must be
@@ -159,10 +109,13 @@ struct ForcesDone {
 /// vectorises (the contact law is inlined and its branches become selects):
 /// first the block's touching pairs are listed, then the law runs over them,
 /// then each row sums its own results in order.
-/// `done` is called once for each block of particles whose forces are final.
+/// corrector.correct(p, block) runs once for each block of particles whose
+/// forces are final. Instantiated (forces.cpp) for NoCorrection and for
+/// each integrator of the Integrator variant.
+template <Corrector C = NoCorrection>
 ForceStats compute_forces(const contact::ContactLaw& law, Particles& p, NeighborSearch& nb,
                           const WallSet& walls, const Vec3& gravity, double dt,
-                          ForceWorkspace& workspace, ForcesDone done = {});
+                          ForceWorkspace& workspace, const C& corrector = {});
 
 /// The same with a temporary workspace (tests, tools).
 ForceStats compute_forces(const contact::ContactLaw& law, Particles& p, NeighborSearch& nb,

@@ -11,17 +11,55 @@ Simulation::Simulation(Particles particles, WallSet walls, SimulationConfig conf
     : particles_(std::move(particles)),
       walls_(std::move(walls)),
       config_(std::move(config)),
+      integrator_(make_integrator(config_.integrator, config_.dt)),
       neighbors_(config_.skin) {
-  const bool gear = config_.integrator == IntegratorKind::kGear6;
-  particles_.set_gear_storage(gear);
+  std::visit([this](const auto& integrator) { start_with(integrator); }, integrator_);
+}
+
+template <class I>
+void Simulation::start_with(const I& integrator) {
+  integrator.prepare(particles_);
   place_bodies();
-  rebuild_if_needed();
-  evaluate_forces();
-  if (gear) {
-    const std::size_t n = particles_.size();
-    for (std::size_t i = 0; i < n; ++i)
-      gear6::start(particles_, i, config_.dt);
+  rebuild_if_needed(neighbors_.max_displacement(particles_));
+  forces_and_correct(NoCorrection{});
+  integrator.start(particles_, ParticleRange{0, particles_.size()});
+}
+
+void Simulation::step() {
+  std::visit([this](const auto& integrator) { step_with(integrator); }, integrator_);
+}
+
+template <class I>
+void Simulation::step_with(const I& integrator) {
+  const double moved = predict(integrator);
+  ++steps_;
+  ++steps_since_origin_;
+  place_bodies();
+  rebuild_if_needed(moved);
+  forces_and_correct(integrator);
+}
+
+template <class I>
+double Simulation::predict(const I& integrator) {
+  // The force pass's blocks, so that each thread finds its particles in its
+  // own cache in every loop of the step.
+  constexpr std::size_t kChunk = kParticlesPerBlock;
+  const std::size_t n = particles_.size();
+  const std::size_t chunks = (n + kChunk - 1) / kChunk;
+  // The displacement since the last list build is measured in the same
+  // pass, while the positions are in cache.
+  double max_d2 = n ? 0.0 : INFINITY;
+#pragma omp parallel reduction(max : max_d2)
+  {
+    const FlushDenormals ftz;
+#pragma omp for schedule(static)
+    for (std::size_t c = 0; c < chunks; ++c) {
+      const std::size_t b = c * kChunk, e = std::min(n, b + kChunk);
+      integrator.predict(particles_, ParticleRange{b, e});
+      max_d2 = std::max(max_d2, neighbors_.max_displacement2(particles_, b, e));
+    }
   }
+  return std::sqrt(max_d2);
 }
 
 void Simulation::reset_clock(double t) {
@@ -47,74 +85,18 @@ void Simulation::place_bodies() {
   walls_.set_time(time(), frozen_);
 }
 
-void Simulation::rebuild_if_needed() {
-  if (neighbors_.needs_rebuild(particles_, walls_)) neighbors_.rebuild(particles_, walls_);
+void Simulation::rebuild_if_needed(double moved) {
+  if (!neighbors_.needs_rebuild(moved, walls_)) return;
+  // The force pass's buffers are rebuilt after the lists: freed first, so
+  // that the peaks of memory of the two do not add.
+  workspace_.release();
+  neighbors_.rebuild(particles_, walls_);
 }
 
-void Simulation::evaluate_forces(ForcesDone done) {
+template <class C>
+void Simulation::forces_and_correct(const C& corrector) {
   stats_ = compute_forces(config_.law, particles_, neighbors_, walls_, config_.gravity, config_.dt,
-                          workspace_, done);
-}
-
-namespace {
-
-/// Particles per chunk of the predictor loop: the force pass's blocks.
-constexpr std::size_t kChunk = kParticlesPerBlock;
-
-/// The corrector, run by the force pass on each block as its forces are done.
-struct Corrector {
-  Particles* p;
-  double dt, inv_dt;
-  static void gear6(void* self, std::size_t b, std::size_t e) {
-    const auto& c = *static_cast<Corrector*>(self);
-    gear6::correct_range(*c.p, b, e, c.dt, c.inv_dt);
-  }
-  static void verlet(void* self, std::size_t b, std::size_t e) {
-    const auto& c = *static_cast<Corrector*>(self);
-    for (std::size_t i = b; i < e; ++i)
-      verlet::second_half(*c.p, i, c.dt);
-  }
-};
-
-}  // namespace
-
-void Simulation::step() {
-  const std::size_t n = particles_.size();
-  const std::size_t chunks = (n + kChunk - 1) / kChunk;
-  const double dt = config_.dt, inv_dt = 1.0 / dt;
-  const bool gear = config_.integrator == IntegratorKind::kGear6;
-
-  // Predict, and measure how far the particles moved since the last list
-  // build in the same pass (while the positions are in cache).
-  double max_d2 = n ? 0.0 : INFINITY;
-#pragma omp parallel reduction(max : max_d2)
-  {
-    const FlushDenormals ftz;
-#pragma omp for schedule(static)
-    for (std::size_t c = 0; c < chunks; ++c) {
-      const std::size_t b = c * kChunk, e = std::min(n, b + kChunk);
-      if (gear) {
-        gear6::predict_range(particles_, b, e, dt, inv_dt);
-      } else {
-        for (std::size_t i = b; i < e; ++i)
-          verlet::first_half(particles_, i, dt);
-      }
-      max_d2 = std::max(max_d2, neighbors_.max_displacement2(particles_, b, e));
-    }
-  }
-  ++steps_;
-  ++steps_since_origin_;
-  place_bodies();
-  if (neighbors_.needs_rebuild(std::sqrt(max_d2), walls_)) {
-    // The force pass's buffers are rebuilt after the lists: freed first, so
-    // that the peaks of memory of the two do not add.
-    workspace_.release();
-    neighbors_.rebuild(particles_, walls_);
-  }
-  // Forces at the predicted state, each block corrected as soon as its
-  // forces are final.
-  Corrector corrector{&particles_, dt, inv_dt};
-  evaluate_forces({gear ? &Corrector::gear6 : &Corrector::verlet, &corrector});
+                          workspace_, corrector);
 }
 
 Simulation::Memory Simulation::memory() {

@@ -2,9 +2,11 @@
 // advanced one time step at a time. It knows nothing of scenario files or
 // output: the runner (src/demix/run) drives it, analysis reads it.
 //
-// One step (gear6):   predict -> place bodies at t + dt -> rebuild lists if
-//                     needed -> forces at the predicted state -> correct
-// One step (verlet):  kick + drift -> bodies -> rebuild? -> forces -> kick
+// One step: predict -> place bodies at t + dt -> rebuild the lists if needed
+// -> forces at the predicted state, each block corrected as soon as its
+// forces are final. The integrator (integrate/) says what predict and
+// correct do: Gear-6's predictor and corrector, or Verlet's kick + drift and
+// kick.
 #pragma once
 
 #include <cstdint>
@@ -58,6 +60,9 @@ class Simulation {
   };
   Memory memory();
 
+  /// The integrator the step runs (from config().integrator and dt).
+  const Integrator& integrator() const { return integrator_; }
+
   /// Statistics of the last force evaluation.
   const ForceStats& last_forces() const { return stats_; }
 
@@ -71,13 +76,28 @@ class Simulation {
   std::uint64_t steps_since_origin() const { return steps_since_origin_; }
 
  private:
+  // The construction's start and step(), for the integrator the variant holds
+  // (visited once per call, not per particle).
+  template <class I>
+  void start_with(const I& integrator);
+  template <class I>
+  void step_with(const I& integrator);
+  /// The predictor over all particles; returns the largest distance a
+  /// particle moved since the last list build (m), measured in the same pass.
+  template <class I>
+  double predict(const I& integrator);
   void place_bodies();
-  void rebuild_if_needed();
-  void evaluate_forces(ForcesDone done = {});
+  /// Rebuilds the lists if a particle that moved `moved` (m), or a body,
+  /// may have left them.
+  void rebuild_if_needed(double moved);
+  /// The forces, with the corrector fused into the force pass.
+  template <class C>
+  void forces_and_correct(const C& corrector);
 
   Particles particles_;
   WallSet walls_;
   SimulationConfig config_;
+  Integrator integrator_;
   NeighborSearch neighbors_;
   ForceWorkspace workspace_;
   ForceStats stats_;

@@ -31,12 +31,14 @@ std::pair<double, double> gear6_errors(double dt, double t_end) {
     if (k >= 2) p.x_deriv[k - 2][0] = {xd[k] * pw / fact, 0, 0};
     if (k <= 4) p.w_deriv[k - 1][0] = {0, 0, (k % 2 ? -1.0 : 1.0) * pw / fact};
   }
+  const Gear6 gear(dt);
+  const ParticleRange all{0, 1};
   const int steps = int(std::lround(t_end / dt));
   for (int s = 0; s < steps; ++s) {
-    gear6::predict(p, 0, dt, 1.0 / dt);
+    gear.predict(p, all);
     p.force[0] = -p.x[0];   // k = m = 1
     p.torque[0] = -p.w[0];  // I = 1: w' = -w
-    gear6::correct(p, 0, dt, 1.0 / dt);
+    gear.correct(p, all);
   }
   return {std::abs(p.x[0].x - std::cos(t_end)), std::abs(p.w[0].z - std::exp(-t_end))};
 }
@@ -44,11 +46,13 @@ std::pair<double, double> gear6_errors(double dt, double t_end) {
 double verlet_error(double dt, double t_end) {
   Particles p = unit_particle();
   p.force[0] = -p.x[0];
+  const Verlet verlet(dt);
+  const ParticleRange all{0, 1};
   const int steps = int(std::lround(t_end / dt));
   for (int s = 0; s < steps; ++s) {
-    verlet::first_half(p, 0, dt);
+    verlet.predict(p, all);
     p.force[0] = -p.x[0];
-    verlet::second_half(p, 0, dt);
+    verlet.correct(p, all);
   }
   return std::abs(p.x[0].x - std::cos(t_end));
 }

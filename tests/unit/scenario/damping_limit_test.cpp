@@ -16,14 +16,16 @@ namespace {
 double gear_damped_speed(double g_dt, int steps) {
   Particles p;
   p.add(1, 0.01, 1000.0, {}, {1.0, 0.0, 0.0});
-  p.set_gear_storage(true);
   const double dt = 1e-3, g = g_dt / dt;
+  const Gear6 gear(dt);
+  const ParticleRange all{0, 1};
+  gear.prepare(p);
   p.force[0] = -p.mass[0] * g * p.v[0];
-  gear6::start(p, 0, dt);
+  gear.start(p, all);
   for (int k = 0; k < steps; ++k) {
-    gear6::predict(p, 0, dt, 1.0 / dt);
+    gear.predict(p, all);
     p.force[0] = -p.mass[0] * g * p.v[0];
-    gear6::correct(p, 0, dt, 1.0 / dt);
+    gear.correct(p, all);
   }
   return std::abs(p.v[0].x);
 }

@@ -1,0 +1,45 @@
+#include "demix/engine/force_workspace.hpp"
+
+namespace demix {
+
+void ForceWorkspace::Block::reserve_pairs(std::size_t n) {
+  if (n <= pair.capacity()) return;
+  pair.reserve(n);
+  pair_i.resize(pair.capacity());
+  pair_j.resize(pair.capacity());
+  pair_entry.resize(pair.capacity());
+}
+
+void ForceWorkspace::Block::reserve_walls(std::size_t n) {
+  if (n <= wall.capacity()) return;
+  wall.reserve(n);
+  wall_i.resize(wall.capacity());
+  wall_entry.resize(wall.capacity());
+}
+
+void ForceWorkspace::reserve_entries(std::size_t entries) {
+  reaction.reserve(entries + 1);
+  if (slot.size() < entries) slot.resize(std::max(entries, 2 * slot.size()));
+}
+
+std::size_t ForceWorkspace::memory_bytes() const {
+  std::size_t b = reaction.bytes() + slot.capacity() * 4;
+  for (const Block& k : blocks_)
+    b += k.pair.bytes() + k.wall.bytes() +
+         (k.pair_i.capacity() + k.pair_j.capacity() + k.pair_entry.capacity() +
+          k.wall_i.capacity() + k.wall_entry.capacity()) *
+             4;
+  return b;
+}
+
+void ForceWorkspace::release() {
+  blocks_ = {};
+  reaction = {};
+  slot = {};
+}
+
+void ForceWorkspace::ensure_threads(int n) {
+  if (blocks_.size() < std::size_t(n)) blocks_.resize(std::size_t(n));
+}
+
+}  // namespace demix

@@ -1,0 +1,206 @@
+// The force pass's scratch: per thread, the block's touching pairs and wall
+// contacts as tables of named columns, and the reactions of the pairs.
+#pragma once
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "demix/core/vec3.hpp"
+
+namespace demix {
+
+/// Three columns of a structure of arrays: one Vec3 per row.
+struct Vec3Columns {
+  double* x = nullptr;
+  double* y = nullptr;
+  double* z = nullptr;
+  Vec3 load(std::size_t row) const { return {x[row], y[row], z[row]}; }
+  void store(std::size_t row, const Vec3& v) const { x[row] = v.x, y[row] = v.y, z[row] = v.z; }
+  /// The same columns seen from `row` on.
+  Vec3Columns from(std::size_t row) const { return {x + row, y + row, z + row}; }
+};
+
+/// Hands out the columns of a table's buffer one after the other, in the
+/// order a layout's lay_out() takes them.
+class ColumnCursor {
+ public:
+  constexpr ColumnCursor(double* base, std::size_t stride) : base_(base), stride_(stride) {}
+  constexpr double* one() { return base_ + stride_ * taken_++; }
+  constexpr Vec3Columns vec3() {
+    Vec3Columns c;
+    c.x = one();
+    c.y = one();
+    c.z = one();
+    return c;
+  }
+  constexpr std::size_t taken() const { return taken_; }
+
+ private:
+  double* base_;
+  std::size_t stride_;
+  std::size_t taken_ = 0;
+};
+
+/// What the contact law gave for one contact, pairs and walls alike: the
+/// columns the kernels' shared end writes and the sums of the rows read.
+struct ContactResults {
+  Vec3Columns force;                ///< on the particle (i), N
+  Vec3Columns arm_cross;            ///< arm_i (n x F), N m: the torque on i is its negative
+  Vec3Columns spring;               ///< the tangential spring after this step, m
+  double* overlap_ratio = nullptr;  ///< overlap / smaller radius (pair), / radius (wall)
+
+  static constexpr ContactResults lay_out(ColumnCursor& c) {
+    ContactResults r;
+    r.force = c.vec3();
+    r.arm_cross = c.vec3();
+    r.spring = c.vec3();
+    r.overlap_ratio = c.one();
+    return r;
+  }
+  /// The same columns seen from `row` on.
+  ContactResults from(std::size_t row) const {
+    ContactResults r;
+    r.force = force.from(row);
+    r.arm_cross = arm_cross.from(row);
+    r.spring = spring.from(row);
+    r.overlap_ratio = overlap_ratio + row;
+    return r;
+  }
+};
+
+/// One row per touching pair of a block: what the listing found (the law's
+/// input), then what the law gave.
+struct PairColumns {
+  Vec3Columns d;               ///< x_i - x_j, m
+  double* d2 = nullptr;        ///< |x_i - x_j|^2, m^2
+  double* radius_i = nullptr;  ///< m
+  double* radius_j = nullptr;  ///< m
+  Vec3Columns spring_in;       ///< the tangential spring before this step, m
+  ContactResults out;
+
+  static constexpr PairColumns lay_out(ColumnCursor& c) {
+    PairColumns p;
+    p.d = c.vec3();
+    p.d2 = c.one();
+    p.radius_i = c.one();
+    p.radius_j = c.one();
+    p.spring_in = c.vec3();
+    p.out = ContactResults::lay_out(c);
+    return p;
+  }
+};
+
+/// One row per wall contact of a block: the closest point's geometry and
+/// the spring, then what the law gave.
+struct WallColumns {
+  Vec3Columns normal;         ///< unit normal from the wall towards the particle
+  double* overlap = nullptr;  ///< m
+  Vec3Columns velocity;       ///< the wall's velocity at the closest point, m/s
+  Vec3Columns spring_in;      ///< the tangential spring before this step, m
+  ContactResults out;
+
+  static constexpr WallColumns lay_out(ColumnCursor& c) {
+    WallColumns w;
+    w.normal = c.vec3();
+    w.overlap = c.one();
+    w.velocity = c.vec3();
+    w.spring_in = c.vec3();
+    w.out = ContactResults::lay_out(c);
+    return w;
+  }
+};
+
+/// The reaction on the second particle of a touching pair.
+struct ReactionColumns {
+  Vec3Columns force;   ///< N
+  Vec3Columns torque;  ///< N m
+
+  static constexpr ReactionColumns lay_out(ColumnCursor& c) {
+    ReactionColumns r;
+    r.force = c.vec3();
+    r.torque = c.vec3();
+    return r;
+  }
+  /// The same columns seen from `row` on.
+  ReactionColumns from(std::size_t row) const {
+    ReactionColumns r;
+    r.force = force.from(row);
+    r.torque = torque.from(row);
+    return r;
+  }
+};
+
+/// A growable table of rows: the columns of Layout (a struct of column
+/// pointers with a static lay_out()), each capacity() doubles long, in one
+/// buffer.
+template <class Layout>
+class ColumnTable {
+ public:
+  /// The number of columns Layout::lay_out() takes.
+  static constexpr std::size_t kColumns = [] {
+    double cell = 0.0;
+    ColumnCursor c(&cell, 0);
+    (void)Layout::lay_out(c);
+    return c.taken();
+  }();
+
+  /// Room for at least `rows` rows (the contents are not kept).
+  void reserve(std::size_t rows) {
+    if (rows <= capacity_) return;
+    capacity_ = std::max(rows, 2 * capacity_);
+    data_.resize(kColumns * capacity_);
+  }
+  std::size_t capacity() const { return capacity_; }
+  /// Pointers to the columns (valid until the next reserve()).
+  Layout columns() {
+    ColumnCursor c(data_.data(), capacity_);
+    return Layout::lay_out(c);
+  }
+  std::size_t bytes() const { return data_.capacity() * sizeof(double); }
+
+ private:
+  std::vector<double> data_;
+  std::size_t capacity_ = 0;
+};
+
+/// Scratch of the force pass, kept from step to step so that the step loop
+/// does not allocate once it has warmed up. It holds nothing a checkpoint
+/// needs: every pass overwrites what it reads.
+class ForceWorkspace {
+ public:
+  /// One thread's buffers for one block of rows: its touching pairs and wall
+  /// contacts, listed in order, with what the contact law returned for each.
+  struct Block {
+    /// Per touching pair: its particles and its entry in the pair list.
+    std::vector<std::uint32_t> pair_i, pair_j, pair_entry;
+    ColumnTable<PairColumns> pair;
+    /// Per wall contact: its particle and its entry in the wall list.
+    std::vector<std::uint32_t> wall_i, wall_entry;
+    ColumnTable<WallColumns> wall;
+    void reserve_pairs(std::size_t n);
+    void reserve_walls(std::size_t n);
+  };
+  /// Buffers of thread t (grown when more threads run).
+  Block& block(int t) { return blocks_[std::size_t(t)]; }
+  void ensure_threads(int n);
+  /// Bytes held (capacities).
+  std::size_t memory_bytes() const;
+  /// Frees every buffer (the next pass allocates them again): the step does
+  /// it before a list rebuild, so that the two peaks of memory do not add.
+  void release();
+
+  /// The reactions on the second particle of the touching pairs, one slot
+  /// per pair: the pairs of the block of rows that starts at entry e0 take
+  /// slots e0, e0 + 1, ...; slot `entries` stays zero. slot[e] is the slot of
+  /// entry e, the zero one if it does not touch.
+  ColumnTable<ReactionColumns> reaction;
+  std::vector<std::uint32_t> slot;
+  void reserve_entries(std::size_t entries);
+
+ private:
+  std::vector<Block> blocks_;
+};
+
+}  // namespace demix
