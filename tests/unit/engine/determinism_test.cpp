@@ -1,6 +1,7 @@
 // The engine's results do not depend on the number of OpenMP threads: the
-// same state, bit for bit, after many steps (with list rebuilds, moving bar,
-// wall and pair contacts) at 1, 2 and 3 threads.
+// same state, bit for bit, after many steps (with list rebuilds, pair and
+// wall contacts, and a bar that moves into the spheres) at 1, 2 and 3
+// threads, for every contact law and both integrators.
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -14,22 +15,45 @@
 namespace demix {
 namespace {
 
+/// The clock starts 8 mm into the bar's travel (at 0.5 m/s), 2.5 mm from the
+/// nearest spheres: the bar then pushes into them for most of the run
+/// (400 steps of 2e-5 s, 4 mm of travel).
+constexpr double kBarStart = 0.016;  // s
+constexpr int kSteps = 400;
+
 struct Final {
   std::string csv;  // what particles_final.csv would hold
   std::vector<Vec3> pair_springs, wall_springs;
   std::uint64_t rebuilds = 0;
   ForceStats stats;
+  /// Contacts with the moving bar, summed over the steps.
+  std::uint64_t body_contacts = 0;
 };
 
-Final run(int threads, IntegratorKind integrator, int steps) {
+std::uint64_t body_contacts(const Simulation& sim) {
+  const Particles& p = sim.particles();
+  std::uint64_t count = 0;
+  for (std::uint32_t i = 0; i < p.size(); ++i)
+    for_each_wall_entry(p, i, sim.neighbors().walls, sim.walls(),
+                        [&](std::uint32_t k, const WallHit&, double, bool accepted) {
+                          const int el = int(sim.neighbors().walls.element[k]);
+                          count += accepted && sim.walls().element(std::size_t(el)).body >= 0;
+                        });
+  return count;
+}
+
+Final run(int threads, const SimulationConfig& config) {
   const int saved = omp_get_max_threads();
   omp_set_num_threads(threads);
-  Simulation sim(test::busy_particles(), test::busy_walls(), test::busy_config(integrator));
+  Simulation sim(test::busy_particles(), test::busy_walls(), config);
   sim.freeze_bodies(false);
-  for (int k = 0; k < steps; ++k)
-    sim.step();
-  omp_set_num_threads(saved);
+  sim.reset_clock(kBarStart);
   Final f;
+  for (int k = 0; k < kSteps; ++k) {
+    sim.step();
+    f.body_contacts += body_contacts(sim);
+  }
+  omp_set_num_threads(saved);
   f.csv = particle_csv(sim.particles());
   f.pair_springs = sim.neighbors().pairs.spring;
   f.wall_springs = sim.neighbors().walls.spring;
@@ -42,28 +66,49 @@ bool same_bits(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
 }
 
-void expect_identical_across_threads(IntegratorKind integrator) {
-  const Final one = run(1, integrator, 400);
+void expect_identical_across_threads(IntegratorKind integrator, const contact::ContactLaw& law) {
+  const SimulationConfig config = test::busy_config(integrator, law);
+  const Final one = run(1, config);
   EXPECT_GT(one.rebuilds, 2u) << "the test should rebuild the lists several times";
-  EXPECT_GT(one.stats.pair_contacts, 500u);
+  EXPECT_GT(one.stats.pair_contacts, 400u);
   EXPECT_GT(one.stats.wall_contacts, 30u);
+  EXPECT_GT(one.body_contacts, 1000u) << "the bar should push into the spheres";
+  EXPECT_LT(one.stats.max_relative_overlap, 0.1) << "a sane state, not a blow-up";
   for (int threads : {2, 3}) {
-    const Final other = run(threads, integrator, 400);
+    const Final other = run(threads, config);
     EXPECT_EQ(other.csv, one.csv) << threads << " threads";
     EXPECT_TRUE(same_bits(other.pair_springs, one.pair_springs)) << threads << " threads";
     EXPECT_TRUE(same_bits(other.wall_springs, one.wall_springs)) << threads << " threads";
     EXPECT_EQ(other.rebuilds, one.rebuilds);
+    EXPECT_EQ(other.body_contacts, one.body_contacts);
     EXPECT_EQ(other.stats.pair_contacts, one.stats.pair_contacts);
+    EXPECT_EQ(other.stats.wall_contacts, one.stats.wall_contacts);
     EXPECT_EQ(other.stats.max_relative_overlap, one.stats.max_relative_overlap);
   }
 }
 
-TEST(Determinism, Gear6SameBitsForOneTwoThreeThreads) {
-  expect_identical_across_threads(IntegratorKind::kGear6);
+TEST(Determinism, Gear6PaperSameBitsForOneTwoThreeThreads) {
+  expect_identical_across_threads(IntegratorKind::kGear6, test::paper_law());
 }
 
-TEST(Determinism, VerletSameBitsForOneTwoThreeThreads) {
-  expect_identical_across_threads(IntegratorKind::kVerlet);
+TEST(Determinism, VerletPaperSameBitsForOneTwoThreeThreads) {
+  expect_identical_across_threads(IntegratorKind::kVerlet, test::paper_law());
+}
+
+TEST(Determinism, Gear6HookeSameBitsForOneTwoThreeThreads) {
+  expect_identical_across_threads(IntegratorKind::kGear6, test::hooke_law());
+}
+
+TEST(Determinism, VerletHookeSameBitsForOneTwoThreeThreads) {
+  expect_identical_across_threads(IntegratorKind::kVerlet, test::hooke_law());
+}
+
+TEST(Determinism, Gear6HertzMindlinSameBitsForOneTwoThreeThreads) {
+  expect_identical_across_threads(IntegratorKind::kGear6, test::hertz_mindlin_law());
+}
+
+TEST(Determinism, VerletHertzMindlinSameBitsForOneTwoThreeThreads) {
+  expect_identical_across_threads(IntegratorKind::kVerlet, test::hertz_mindlin_law());
 }
 
 #if defined(__x86_64__)

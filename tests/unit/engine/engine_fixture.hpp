@@ -54,16 +54,44 @@ inline Particles busy_particles(std::uint64_t seed = 7, double v_max = 0.05) {
   return p;
 }
 
-inline SimulationConfig busy_config(IntegratorKind integrator = IntegratorKind::kGear6) {
-  SimulationConfig c;
-  c.dt = 2e-5;
-  c.integrator = integrator;
-  c.skin = 1e-3;
+/// The three laws with parameters for the busy state's spheres (radius
+/// 0.01 m, 700 kg/m^3, about 1.5 g of effective mass): contact times of about
+/// 40 steps of dt = 2e-5 s, damping rates well inside Gear-6's stable range.
+inline contact::PaperLaw paper_law() {
   contact::PaperLaw law;
   law.params = contact::paper_stiffness(1e6, 0.3);
   law.params.gamma_n = 900.0;
   law.params.gamma_t = 260.0;
   law.params.mu = 0.5;
+  return law;
+}
+inline contact::HookeLaw hooke_law() {
+  contact::HookeLaw law;
+  law.params.k_n = 2e4;  // N/m
+  law.params.k_t = 2.0 / 7.0 * law.params.k_n;
+  law.params.gamma_n = 900.0;
+  law.params.gamma_t = 450.0;
+  law.params.mu = 0.5;
+  return law;
+}
+inline contact::HertzMindlinLaw hertz_mindlin_law() {
+  contact::HertzMindlinLaw law;
+  law.pair_params = contact::hertz_moduli(1e7, 0.3, false);
+  law.wall_params = contact::hertz_moduli(1e7, 0.3, true);
+  for (contact::HertzMindlinParams* q : {&law.pair_params, &law.wall_params}) {
+    q->damping_n = 0.3;
+    q->damping_t = 0.5;
+    q->mu = 0.5;
+  }
+  return law;
+}
+
+inline SimulationConfig busy_config(IntegratorKind integrator = IntegratorKind::kGear6,
+                                    contact::ContactLaw law = paper_law()) {
+  SimulationConfig c;
+  c.dt = 2e-5;
+  c.integrator = integrator;
+  c.skin = 1e-3;
   c.law = law;
   return c;
 }

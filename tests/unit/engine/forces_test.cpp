@@ -21,6 +21,7 @@ struct Reference {
   std::vector<Vec3> force, torque;
   std::map<std::pair<std::int64_t, std::int64_t>, Vec3> pair_spring;   // (id of i, id of j)
   std::map<std::pair<std::int64_t, std::uint32_t>, Vec3> wall_spring;  // (id, element)
+  std::set<std::pair<std::int64_t, std::uint32_t>> wall_touching;      // contacts taken
   std::uint64_t pair_contacts = 0, wall_contacts = 0;
   double max_rel = 0;
 };
@@ -97,6 +98,7 @@ Reference reference_forces(const contact::PaperLaw& law, const Particles& p, con
         s.v_rel = p.v[i] - arm * cross(p.w[i], hit.normal) - hit.velocity;
         s.dt = dt;
         const Vec3 f = law.wall(s, ref.wall_spring[{p.id[i], el}]).force;
+        ref.wall_touching.insert({p.id[i], el});
         ref.force[i] += f;
         ref.torque[i] -= arm * cross(hit.normal, f);
         ++ref.wall_contacts;
@@ -140,6 +142,7 @@ TEST(Forces, MatchBruteForceReference) {
     EXPECT_LE(norm(p.torque[i] - ref.torque[i]), 1e-13 * t_scale) << "particle " << p.id[i];
   }
   // Each spring is one contact's own history: bit-identical.
+  std::size_t wall_springs = 0;
   for (std::uint32_t i = 0; i < p.size(); ++i) {
     for (std::uint32_t e = nb.pairs.row_start[i]; e < nb.pairs.row_start[i + 1]; ++e) {
       const std::uint32_t j = nb.pairs.partner[e];
@@ -148,11 +151,17 @@ TEST(Forces, MatchBruteForceReference) {
       const Vec3 want = touching ? ref.pair_spring.at({p.id[i], p.id[j]}) : Vec3{};
       EXPECT_EQ(nb.pairs.spring[e], want) << p.id[i] << "-" << p.id[j];
     }
+    // A wall entry's spring: the reference's if it took the contact, else
+    // cleared.
     for (std::uint32_t e = nb.walls.row_start[i]; e < nb.walls.row_start[i + 1]; ++e) {
-      const auto it = ref.wall_spring.find({p.id[i], nb.walls.element[e]});
-      ASSERT_NE(it, ref.wall_spring.end());
+      const std::pair<std::int64_t, std::uint32_t> key{p.id[i], nb.walls.element[e]};
+      const bool touching = ref.wall_touching.count(key) > 0;
+      const Vec3 want = touching ? ref.wall_spring.at(key) : Vec3{};
+      EXPECT_EQ(nb.walls.spring[e], want) << "particle " << p.id[i] << ", element " << key.second;
+      wall_springs += want != Vec3{};
     }
   }
+  EXPECT_GT(wall_springs, 15u) << "the check should see wall contacts with a history";
 }
 
 TEST(Forces, NewtonsThirdLawForPairs) {
