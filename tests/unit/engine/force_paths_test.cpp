@@ -1,0 +1,195 @@
+// The force pass's two forms of one computation give the same bits, on
+// random blocks: the pair listing's reference (scalar) form and its AVX-512
+// form, and each contact kernel's vectorised loop and the same kernel run
+// one contact at a time (its scalar form), for every contact law.
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "demix/core/rng.hpp"
+#include "demix/engine/detail/force_kernels.hpp"
+#include "engine_fixture.hpp"
+
+namespace demix {
+namespace {
+
+using Block = ForceWorkspace::Block;
+
+/// n spheres of radius 5-15 mm placed at random in a cube sized so that
+/// each has a few listed neighbours, about half of them touching, with
+/// random velocities and spins; sorted by cell by a list build, and random
+/// springs on every pair entry (some large enough to slide).
+struct RandomBed {
+  Particles p;
+  NeighborSearch nb{2e-3};
+  explicit RandomBed(std::uint64_t seed, std::size_t n = 600) {
+    Rng rng(seed);
+    const double side = 0.021 * std::cbrt(double(n));  // m
+    const auto u = [&](double s) {
+      return Vec3{rng.uniform(-s, s), rng.uniform(-s, s), rng.uniform(-s, s)};
+    };
+    for (std::size_t i = 0; i < n; ++i)
+      p.add(std::int64_t(i), rng.uniform(0.005, 0.015), 2500.0,
+            Vec3{side, side, side} * 0.5 + u(0.5 * side), u(1.0), u(50.0));
+    nb.rebuild(p, WallSet{});
+    for (Vec3& s : nb.pairs.spring)
+      s = u(rng.uniform(0.0, 1.0) < 0.5 ? 1e-5 : 1e-3);
+  }
+};
+
+bool same_bits(const double* a, const double* b, std::size_t n) {
+  return n == 0 || std::memcmp(a, b, n * sizeof(double)) == 0;
+}
+template <class T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b, std::size_t n) {
+  return n == 0 || std::memcmp(a.data(), b.data(), n * sizeof(T)) == 0;
+}
+bool same_bits(const Vec3Columns& a, const Vec3Columns& b, std::size_t n) {
+  return same_bits(a.x, b.x, n) && same_bits(a.y, b.y, n) && same_bits(a.z, b.z, n);
+}
+bool same_bits(const ContactResults& a, const ContactResults& b, std::size_t n) {
+  return same_bits(a.force, b.force, n) && same_bits(a.arm_cross, b.arm_cross, n) &&
+         same_bits(a.spring, b.spring, n) && same_bits(a.overlap_ratio, b.overlap_ratio, n);
+}
+
+#if DEMIX_AVX512_LISTING
+TEST(ForcePaths, PairListingAvx512MatchesTheScalarFormBitForBit) {
+  std::size_t touching = 0, apart = 0, blocks = 0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    const RandomBed bed(seed);
+    const std::uint32_t n = std::uint32_t(bed.p.size());
+    const std::uint32_t entries = bed.nb.pairs.row_start[n];
+    Rng rng(100 + seed);
+    // Blocks of random start and length (1 to 100 rows: runs of eight
+    // entries that cross rows, and short tails), and the whole set.
+    for (int k = 0; k <= 40; ++k, ++blocks) {
+      std::uint32_t i0 = 0, i1 = n;
+      if (k < 40) {
+        i0 = std::uint32_t(rng.uniform(0.0, double(n) - 1e-9));
+        i1 = std::min(n, i0 + 1 + std::uint32_t(rng.uniform(0.0, 100.0 - 1e-9)));
+      }
+      const std::size_t listed = bed.nb.pairs.row_start[i1] - bed.nb.pairs.row_start[i0];
+      PairList scalar_list = bed.nb.pairs, avx_list = bed.nb.pairs;
+      std::vector<std::uint32_t> scalar_slot(entries, 0xdeadbeefu), avx_slot = scalar_slot;
+      Block a, b;
+      a.reserve_pairs(listed + 8);
+      b.reserve_pairs(listed + 8);
+      const std::size_t nc = detail::list_touching_pairs_scalar(bed.p, scalar_list, i0, i1, a,
+                                                                scalar_slot.data(), entries);
+      const std::size_t nc_avx = detail::list_touching_pairs_avx512(
+          bed.p, avx_list, bed.nb.entry_rows().data(), i0, i1, b, avx_slot.data(), entries);
+      ASSERT_EQ(nc_avx, nc) << "rows " << i0 << "-" << i1;
+      touching += nc, apart += listed - nc;
+      EXPECT_TRUE(same_bits(a.pair_i, b.pair_i, nc));
+      EXPECT_TRUE(same_bits(a.pair_j, b.pair_j, nc));
+      EXPECT_TRUE(same_bits(a.pair_entry, b.pair_entry, nc));
+      const PairColumns ca = a.pair.columns(), cb = b.pair.columns();
+      EXPECT_TRUE(same_bits(ca.d, cb.d, nc)) << "rows " << i0 << "-" << i1;
+      EXPECT_TRUE(same_bits(ca.d2, cb.d2, nc));
+      EXPECT_TRUE(same_bits(ca.radius_i, cb.radius_i, nc));
+      EXPECT_TRUE(same_bits(ca.radius_j, cb.radius_j, nc));
+      EXPECT_TRUE(same_bits(ca.spring_in, cb.spring_in, nc));
+      EXPECT_TRUE(same_bits(scalar_slot, avx_slot, entries)) << "rows " << i0 << "-" << i1;
+      EXPECT_TRUE(same_bits(scalar_list.spring, avx_list.spring, entries))
+          << "rows " << i0 << "-" << i1;
+    }
+  }
+  // Both outcomes of the test, in quantity.
+  EXPECT_GT(touching, 2000u);
+  EXPECT_GT(apart, 2000u);
+  EXPECT_GT(blocks, 100u);
+}
+#else
+TEST(ForcePaths, PairListingAvx512MatchesTheScalarFormBitForBit) {
+  GTEST_SKIP() << "this build has no AVX-512 listing (it lists with the scalar form only)";
+}
+#endif
+
+/// Copies row c of a's pair inputs to row 0 of one.
+void copy_pair(Block& a, std::size_t c, Block& one) {
+  const PairColumns from = a.pair.columns(), to = one.pair.columns();
+  to.d.store(0, from.d.load(c));
+  to.d2[0] = from.d2[c];
+  to.radius_i[0] = from.radius_i[c];
+  to.radius_j[0] = from.radius_j[c];
+  to.spring_in.store(0, from.spring_in.load(c));
+  one.pair_i[0] = a.pair_i[c], one.pair_j[0] = a.pair_j[c];
+}
+
+const contact::ContactLaw kLaws[] = {test::paper_law(), test::hooke_law(),
+                                     test::hertz_mindlin_law()};
+
+TEST(ForcePaths, PairKernelLoopMatchesOneContactAtATimeForEveryLaw) {
+  const RandomBed bed(7, 800);
+  const std::uint32_t n = std::uint32_t(bed.p.size());
+  const double dt = 2e-5;
+  for (const contact::ContactLaw& law : kLaws) {
+    PairList pl = bed.nb.pairs;
+    std::vector<std::uint32_t> slot(pl.entries());
+    Block all, one;
+    all.reserve_pairs(pl.entries() + 8);
+    one.reserve_pairs(1);
+    const std::size_t nc =
+        detail::list_touching_pairs_scalar(bed.p, pl, 0, n, all, slot.data(), pl.entries());
+    ASSERT_GT(nc, 1000u);
+    ColumnTable<ReactionColumns> reactions, reaction;
+    reactions.reserve(nc);
+    reaction.reserve(1);
+    detail::run_pair_kernel(law, bed.p, nc, dt, all, reactions.columns());
+    const ContactResults out = all.pair.columns().out;
+    const ReactionColumns rs = reactions.columns();
+    std::size_t differ = 0;
+    for (std::size_t c = 0; c < nc; ++c) {
+      copy_pair(all, c, one);
+      detail::run_pair_kernel(law, bed.p, 1, dt, one, reaction.columns());
+      const ContactResults o = one.pair.columns().out;
+      const ReactionColumns r = reaction.columns();
+      differ += !(same_bits(o, out.from(c), 1) && same_bits(r.force, rs.force.from(c), 1) &&
+                  same_bits(r.torque, rs.torque.from(c), 1));
+    }
+    EXPECT_EQ(differ, 0u) << contact::law_name(law) << ": of " << nc << " pairs";
+  }
+}
+
+TEST(ForcePaths, WallKernelLoopMatchesOneContactAtATimeForEveryLaw) {
+  const RandomBed bed(8, 800);
+  const double dt = 2e-5;
+  Rng rng(9);
+  const std::size_t nw = 1000;
+  Block all, one;
+  all.reserve_walls(nw);
+  one.reserve_walls(1);
+  // Random wall contacts: any particle, normal, overlap (up to 5 % of the
+  // radius), wall velocity and spring.
+  const WallColumns in = all.wall.columns();
+  for (std::size_t c = 0; c < nw; ++c) {
+    const auto i = std::uint32_t(rng.uniform(0.0, double(bed.p.size()) - 1e-9));
+    const Vec3 n{rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)};
+    in.normal.store(c, n * (1.0 / norm(n)));
+    in.overlap[c] = rng.uniform(0.0, 0.05) * bed.p.radius[i];
+    in.velocity.store(c, Vec3{rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)});
+    const double s = rng.uniform(0.0, 1.0) < 0.5 ? 1e-5 : 1e-3;
+    in.spring_in.store(c, Vec3{rng.uniform(-s, s), rng.uniform(-s, s), rng.uniform(-s, s)});
+    all.wall_i[c] = i;
+  }
+  for (const contact::ContactLaw& law : kLaws) {
+    detail::run_wall_kernel(law, bed.p, nw, dt, all);
+    const ContactResults out = all.wall.columns().out;
+    const WallColumns to = one.wall.columns();
+    std::size_t differ = 0;
+    for (std::size_t c = 0; c < nw; ++c) {
+      to.normal.store(0, in.normal.load(c));
+      to.overlap[0] = in.overlap[c];
+      to.velocity.store(0, in.velocity.load(c));
+      to.spring_in.store(0, in.spring_in.load(c));
+      one.wall_i[0] = all.wall_i[c];
+      detail::run_wall_kernel(law, bed.p, 1, dt, one);
+      const ContactResults o = one.wall.columns().out;
+      differ += !same_bits(o, out.from(c), 1);
+    }
+    EXPECT_EQ(differ, 0u) << contact::law_name(law) << ": of " << nw << " wall contacts";
+  }
+}
+
+}  // namespace
+}  // namespace demix
