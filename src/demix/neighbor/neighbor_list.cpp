@@ -8,10 +8,8 @@
 
 namespace demix {
 
-namespace {
-
 /// Uniform grid of cubic cells over the particles' bounding box.
-struct Grid {
+struct NeighborSearch::Grid {
   Vec3 lo;
   double inv_cell = 0;
   int nx = 1, ny = 1, nz = 1;
@@ -23,29 +21,29 @@ struct Grid {
     const int cx = coord(p.x, lo.x, nx), cy = coord(p.y, lo.y, ny), cz = coord(p.z, lo.z, nz);
     return static_cast<std::uint32_t>((cz * ny + cy) * nx + cx);
   }
+  std::size_t cells() const { return std::size_t(nx) * ny * nz; }
+
+  /// Cells of at least cell_size (m) over the particles (at least one).
+  static Grid over(const Particles& p, double cell_size) {
+    Vec3 lo = p.x[0], hi = p.x[0];
+    for (const Vec3& x : p.x) {
+      lo = {std::min(lo.x, x.x), std::min(lo.y, x.y), std::min(lo.z, x.z)};
+      hi = {std::max(hi.x, x.x), std::max(hi.y, x.y), std::max(hi.z, x.z)};
+    }
+    // Keep the number of cells O(N) even if a particle flies far away.
+    const double max_cells = 8.0 * static_cast<double>(p.size()) + 64.0;
+    Grid g;
+    g.lo = lo;
+    for (;;) {
+      const auto n = [&](double extent) { return static_cast<int>(extent / cell_size) + 1; };
+      g.nx = n(hi.x - lo.x), g.ny = n(hi.y - lo.y), g.nz = n(hi.z - lo.z);
+      if (double(g.nx) * g.ny * g.nz <= max_cells) break;
+      cell_size *= 1.5;
+    }
+    g.inv_cell = 1.0 / cell_size;
+    return g;
+  }
 };
-
-Grid make_grid(const Particles& p, double cell_size) {
-  Vec3 lo = p.x[0], hi = p.x[0];
-  for (const Vec3& x : p.x) {
-    lo = {std::min(lo.x, x.x), std::min(lo.y, x.y), std::min(lo.z, x.z)};
-    hi = {std::max(hi.x, x.x), std::max(hi.y, x.y), std::max(hi.z, x.z)};
-  }
-  // Keep the number of cells O(N) even if a particle flies far away.
-  const double max_cells = 8.0 * static_cast<double>(p.size()) + 64.0;
-  Grid g;
-  g.lo = lo;
-  for (;;) {
-    const auto n = [&](double extent) { return static_cast<int>(extent / cell_size) + 1; };
-    g.nx = n(hi.x - lo.x), g.ny = n(hi.y - lo.y), g.nz = n(hi.z - lo.z);
-    if (double(g.nx) * g.ny * g.nz <= max_cells) break;
-    cell_size *= 1.5;
-  }
-  g.inv_cell = 1.0 / cell_size;
-  return g;
-}
-
-}  // namespace
 
 namespace {
 template <class T>
@@ -141,20 +139,9 @@ std::pair<std::uint32_t, std::uint32_t> share(std::uint32_t n, int t, int thread
 }  // namespace
 
 void NeighborSearch::rebuild(Particles& p, const WallSet& wall_set) {
-  const std::uint32_t n = static_cast<std::uint32_t>(p.size());
   ++rebuilds_;
-
-  // 1. Keep the old lists, indexed by the old particle order, to carry the
-  //    springs of contacts that persist.
-  const bool carry = built_ && pairs.row_start.size() == n + 1 && walls.row_start.size() == n + 1;
-  old_.pair_row.swap(pairs.row_start);
-  old_.partner.swap(pairs.partner);
-  old_.pair_spring.swap(pairs.spring);
-  old_.wall_row.swap(walls.row_start);
-  old_.element.swap(walls.element);
-  old_.wall_spring.swap(walls.spring);
-
-  if (n == 0) {
+  const bool carry = keep_old_lists(p.size());
+  if (p.size() == 0) {
     pairs = {};
     walls = {};
     pairs.row_start.assign(1, 0);
@@ -163,13 +150,38 @@ void NeighborSearch::rebuild(Particles& p, const WallSet& wall_set) {
     built_ = true;
     return;
   }
+  const Grid grid = sort_by_cell(p);
+  build_rows(p, wall_set, grid, carry);
+  build_transpose();
+  // Memory: the old lists and the rows' buffers are needed only while
+  // building (the peak of a rebuild is the old and the new lists together).
+  old_ = {};
+  for (auto& l : local_)
+    l = {};
+  index_entry_rows();
+  remember_reference(p, wall_set);
+}
 
-  // 2. Sort particles by cell (counting sort, stable: deterministic).
+bool NeighborSearch::keep_old_lists(std::size_t n) {
+  // Indexed by the old particle order, to carry the springs of contacts that
+  // persist.
+  const bool carry = built_ && pairs.row_start.size() == n + 1 && walls.row_start.size() == n + 1;
+  old_.pair_row.swap(pairs.row_start);
+  old_.partner.swap(pairs.partner);
+  old_.pair_spring.swap(pairs.spring);
+  old_.wall_row.swap(walls.row_start);
+  old_.element.swap(walls.element);
+  old_.wall_spring.swap(walls.spring);
+  return carry;
+}
+
+NeighborSearch::Grid NeighborSearch::sort_by_cell(Particles& p) {
+  const std::uint32_t n = static_cast<std::uint32_t>(p.size());
   const double r_max = *std::max_element(p.radius.begin(), p.radius.end());
-  const Grid grid = make_grid(p, 2.0 * r_max + skin_);
-  const std::size_t cells = std::size_t(grid.nx) * grid.ny * grid.nz;
+  const Grid grid = Grid::over(p, 2.0 * r_max + skin_);
+  // A counting sort, stable: deterministic.
   cell_of_.resize(n);
-  cell_start_.assign(cells + 1, 0);
+  cell_start_.assign(grid.cells() + 1, 0);
   for (std::uint32_t i = 0; i < n; ++i) {
     cell_of_[i] = grid.cell(p.x[i]);
     ++cell_start_[cell_of_[i] + 1];
@@ -187,78 +199,97 @@ void NeighborSearch::rebuild(Particles& p, const WallSet& wall_set) {
   for (std::uint32_t k = 0; k < n; ++k)
     fill_[k] = cell_of_[order_[k]];
   cell_of_.swap(fill_);
+  return grid;
+}
 
-  // 3. Pair rows, each thread its share of rows in one pass into a buffer of
-  //    its own, then copied in place. Neighbour cells are visited in
-  //    ascending cell order, which is ascending particle order: rows come
-  //    out sorted.
-  const auto for_each_candidate = [&](std::uint32_t i, auto&& visit) {
-    const std::uint32_t c = cell_of_[i];
-    const int cx = int(c % grid.nx), cy = int(c / grid.nx % grid.ny),
-              cz = int(c / (grid.nx * grid.ny));
-    const Vec3 xi = p.x[i];
-    const double ri = p.radius[i] + skin_;
-    for (int z = std::max(cz - 1, 0); z <= std::min(cz + 1, grid.nz - 1); ++z)
-      for (int y = std::max(cy - 1, 0); y <= std::min(cy + 1, grid.ny - 1); ++y) {
-        const int row = (z * grid.ny + y) * grid.nx;
-        const int x0 = std::max(cx - 1, 0), x1 = std::min(cx + 1, grid.nx - 1);
-        // Cells x0..x1 of this row are contiguous in particle order.
-        const std::uint32_t j0 = std::max(cell_start_[row + x0], i + 1);
-        const std::uint32_t j1 = cell_start_[row + x1 + 1];
-        for (std::uint32_t j = j0; j < j1; ++j) {
-          const double cut = ri + p.radius[j];
-          if (norm2(xi - p.x[j]) < cut * cut) visit(j);
-        }
+template <class Visit>
+void NeighborSearch::for_each_candidate(const Particles& p, const Grid& grid, std::uint32_t i,
+                                        Visit&& visit) const {
+  const std::uint32_t c = cell_of_[i];
+  const int cx = int(c % grid.nx), cy = int(c / grid.nx % grid.ny),
+            cz = int(c / (grid.nx * grid.ny));
+  const Vec3 xi = p.x[i];
+  const double ri = p.radius[i] + skin_;
+  for (int z = std::max(cz - 1, 0); z <= std::min(cz + 1, grid.nz - 1); ++z)
+    for (int y = std::max(cy - 1, 0); y <= std::min(cy + 1, grid.ny - 1); ++y) {
+      const int row = (z * grid.ny + y) * grid.nx;
+      const int x0 = std::max(cx - 1, 0), x1 = std::min(cx + 1, grid.nx - 1);
+      // Cells x0..x1 of this row are contiguous in particle order.
+      const std::uint32_t j0 = std::max(cell_start_[row + x0], i + 1);
+      const std::uint32_t j1 = cell_start_[row + x1 + 1];
+      for (std::uint32_t j = j0; j < j1; ++j) {
+        const double cut = ri + p.radius[j];
+        if (norm2(xi - p.x[j]) < cut * cut) visit(j);
       }
-  };
+    }
+}
 
+void NeighborSearch::build_rows(const Particles& p, const WallSet& wall_set, const Grid& grid,
+                                bool carry) {
+  const std::uint32_t n = static_cast<std::uint32_t>(p.size());
   pairs.row_start.assign(n + 1, 0);
   walls.row_start.assign(n + 1, 0);
   local_.resize(std::size_t(omp_get_max_threads()));
 #pragma omp parallel
   {
     const int threads = omp_get_num_threads(), t = omp_get_thread_num();
-    std::vector<std::uint32_t>& mine = local_[std::size_t(t)];
     const auto [b, e] = share(n, t, threads);
-    mine.clear();
-    for (std::uint32_t i = b; i < e; ++i) {
-      const std::size_t before = mine.size();
-      for_each_candidate(i, [&](std::uint32_t j) { mine.push_back(j); });
-      pairs.row_start[i + 1] = std::uint32_t(mine.size() - before);
-      std::uint32_t w = 0;
-      for (std::uint32_t el = 0; el < wall_set.size(); ++el)
-        w += wall_set.closest(el, p.x[i]).distance < p.radius[i] + skin_;
-      walls.row_start[i + 1] = w;
-    }
+    std::vector<std::uint32_t>& mine = local_[std::size_t(t)];
+    count_rows(p, wall_set, grid, b, e, mine);
 #pragma omp barrier
 #pragma omp single
-    {
-      std::partial_sum(pairs.row_start.begin(), pairs.row_start.end(), pairs.row_start.begin());
-      std::partial_sum(walls.row_start.begin(), walls.row_start.end(), walls.row_start.begin());
-      pairs.partner.resize(pairs.row_start[n]);
-      pairs.spring.resize(pairs.row_start[n]);
-      walls.element.resize(walls.row_start[n]);
-      walls.spring.resize(walls.row_start[n]);
-    }
-    std::copy(mine.begin(), mine.end(), pairs.partner.begin() + pairs.row_start[b]);
-    for (std::uint32_t i = b; i < e; ++i) {
-      for (std::uint32_t k = pairs.row_start[i]; k < pairs.row_start[i + 1]; ++k)
-        pairs.spring[k] = carry ? old_pair_spring(old_.pair_row, old_.partner, old_.pair_spring,
-                                                  order_[i], order_[pairs.partner[k]])
-                                : Vec3{};
-      std::uint32_t k = walls.row_start[i];
-      for (std::uint32_t el = 0; el < wall_set.size(); ++el) {
-        if (wall_set.closest(el, p.x[i]).distance >= p.radius[i] + skin_) continue;
-        walls.element[k] = el;
-        walls.spring[k++] =
-            carry ? old_wall_spring(old_.wall_row, old_.element, old_.wall_spring, order_[i], el)
-                  : Vec3{};
-      }
+    size_lists(n);
+    fill_rows(p, wall_set, carry, b, e, mine);
+  }
+}
+
+void NeighborSearch::count_rows(const Particles& p, const WallSet& wall_set, const Grid& grid,
+                                std::uint32_t b, std::uint32_t e,
+                                std::vector<std::uint32_t>& mine) {
+  mine.clear();
+  for (std::uint32_t i = b; i < e; ++i) {
+    const std::size_t before = mine.size();
+    for_each_candidate(p, grid, i, [&](std::uint32_t j) { mine.push_back(j); });
+    pairs.row_start[i + 1] = std::uint32_t(mine.size() - before);
+    std::uint32_t w = 0;
+    for (std::uint32_t el = 0; el < wall_set.size(); ++el)
+      w += wall_set.closest(el, p.x[i]).distance < p.radius[i] + skin_;
+    walls.row_start[i + 1] = w;
+  }
+}
+
+void NeighborSearch::size_lists(std::uint32_t n) {
+  std::partial_sum(pairs.row_start.begin(), pairs.row_start.end(), pairs.row_start.begin());
+  std::partial_sum(walls.row_start.begin(), walls.row_start.end(), walls.row_start.begin());
+  pairs.partner.resize(pairs.row_start[n]);
+  pairs.spring.resize(pairs.row_start[n]);
+  walls.element.resize(walls.row_start[n]);
+  walls.spring.resize(walls.row_start[n]);
+}
+
+void NeighborSearch::fill_rows(const Particles& p, const WallSet& wall_set, bool carry,
+                               std::uint32_t b, std::uint32_t e,
+                               const std::vector<std::uint32_t>& mine) {
+  std::copy(mine.begin(), mine.end(), pairs.partner.begin() + pairs.row_start[b]);
+  for (std::uint32_t i = b; i < e; ++i) {
+    for (std::uint32_t k = pairs.row_start[i]; k < pairs.row_start[i + 1]; ++k)
+      pairs.spring[k] = carry ? old_pair_spring(old_.pair_row, old_.partner, old_.pair_spring,
+                                                order_[i], order_[pairs.partner[k]])
+                              : Vec3{};
+    std::uint32_t k = walls.row_start[i];
+    for (std::uint32_t el = 0; el < wall_set.size(); ++el) {
+      if (wall_set.closest(el, p.x[i]).distance >= p.radius[i] + skin_) continue;
+      walls.element[k] = el;
+      walls.spring[k++] =
+          carry ? old_wall_spring(old_.wall_row, old_.element, old_.wall_spring, order_[i], el)
+                : Vec3{};
     }
   }
+}
 
-  // 4. Transpose, filled in ascending entry order.
-  const std::size_t entries = pairs.row_start[n];
+void NeighborSearch::build_transpose() {
+  // Filled in ascending entry order.
+  const std::size_t n = pairs.row_start.size() - 1, entries = pairs.row_start[n];
   pairs.col_start.assign(n + 1, 0);
   for (std::uint32_t j : pairs.partner)
     ++pairs.col_start[j + 1];
@@ -267,16 +298,9 @@ void NeighborSearch::rebuild(Particles& p, const WallSet& wall_set) {
   fill_.assign(pairs.col_start.begin(), pairs.col_start.end() - 1);
   for (std::uint32_t e = 0; e < entries; ++e)
     pairs.col_entry[fill_[pairs.partner[e]]++] = e;
+}
 
-  // Memory: the old lists and the rows' buffers are needed only while
-  // building (the peak of a rebuild is the old and the new lists together).
-  old_ = {};
-  for (auto& l : local_)
-    l = {};
-
-  index_entry_rows();
-
-  // 5. Reference state for the rebuild criterion.
+void NeighborSearch::remember_reference(const Particles& p, const WallSet& wall_set) {
   x_ref_ = p.x;
   body_ref_.resize(wall_set.bodies().size());
   for (std::size_t b = 0; b < body_ref_.size(); ++b)

@@ -71,7 +71,9 @@ class NeighborSearch {
   bool needs_rebuild(double max_displacement, const WallSet& wall_set) const;
 
   /// Sorts the particles by cell and rebuilds both lists, keeping the springs
-  /// of contacts that persist.
+  /// of contacts that persist: the old lists kept aside, the particles
+  /// sorted, the rows built (each thread the rows it will evaluate), the
+  /// transpose, the reference state of the rebuild criterion.
   void rebuild(Particles& p, const WallSet& wall_set);
 
   PairList pairs;
@@ -100,6 +102,31 @@ class NeighborSearch {
   const std::vector<std::uint32_t>& entry_rows() const { return entry_row_; }
 
  private:
+  struct Grid;  ///< the cells of a rebuild (neighbor_list.cpp)
+
+  // The steps of rebuild().
+  /// Swaps the lists into old_; true if their springs can be carried over
+  /// (a previous build of n particles).
+  bool keep_old_lists(std::size_t n);
+  /// Sorts the particles by cell (p.permute) and indexes the cells.
+  Grid sort_by_cell(Particles& p);
+  /// The pair and wall rows: each thread counts and lists its share of rows
+  /// (count_rows), the offsets are summed (size_lists), then each fills its
+  /// rows with their springs (fill_rows).
+  void build_rows(const Particles& p, const WallSet& wall_set, const Grid& grid, bool carry);
+  void count_rows(const Particles& p, const WallSet& wall_set, const Grid& grid, std::uint32_t b,
+                  std::uint32_t e, std::vector<std::uint32_t>& mine);
+  void size_lists(std::uint32_t n);
+  void fill_rows(const Particles& p, const WallSet& wall_set, bool carry, std::uint32_t b,
+                 std::uint32_t e, const std::vector<std::uint32_t>& mine);
+  /// Calls visit(j) for every j > i within the skin of i, ascending.
+  template <class Visit>
+  void for_each_candidate(const Particles& p, const Grid& grid, std::uint32_t i,
+                          Visit&& visit) const;
+  void build_transpose();
+  /// The positions and body offsets the rebuild criterion compares with.
+  void remember_reference(const Particles& p, const WallSet& wall_set);
+
   double skin_;
   bool built_ = false;
   std::uint64_t rebuilds_ = 0;
