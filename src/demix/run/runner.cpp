@@ -8,7 +8,9 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <optional>
+#include <utility>
 
 #include "demix/analysis/paper_analysis.hpp"
 #include "demix/core/error.hpp"
@@ -17,9 +19,12 @@
 #include "demix/io/particle_csv.hpp"
 #include "demix/io/progress.hpp"
 #include "demix/io/vtk.hpp"
+#include "demix/run/blow_up.hpp"
 #include "demix/run/checkpoint.hpp"
 #include "demix/run/stop_signal.hpp"
-#include "demix/scenario/scenario_json.hpp"
+#include "demix/run/summary.hpp"
+#include "demix/run/time_series.hpp"
+#include "demix/run/trigger.hpp"
 #include "demix/scenario/setup.hpp"
 
 namespace demix {
@@ -28,10 +33,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
+using Phase = RunProgress::Phase;
 
 /// The folder for the run's outputs; an earlier run there is refused unless
 /// overwriting was asked for.
@@ -57,383 +59,364 @@ void prepare_output_dir(const std::string& dir, bool overwrite) {
   if (ec) throw RunError(fmt::format("cannot create the output folder {}: {}", dir, ec.message()));
 }
 
-/// Stops the run when the state is unphysical, naming the particle.
-/// `kept` tells where the last good checkpoint is.
-void check_blow_up(const Simulation& sim, double max_overlap, const std::string& kept) {
-  const Particles& p = sim.particles();
-  const auto fail = [&](const std::string& what) {
-    throw RunError(
-        fmt::format("blow-up at t = {:.6g} s: {}. Likely causes: a time step too large for the "
-                    "stiffness (try dt = \"auto\"), or a particle trapped by a moving body.{}",
-                    sim.time(), what, kept),
-        kExitBlowUp);
-  };
-  for (std::size_t i = 0; i < p.size(); ++i)
-    if (!is_finite(p.x[i]) || !is_finite(p.v[i]) || !is_finite(p.w[i]))
-      fail(fmt::format("particle {} has a non-finite position or velocity", p.id[i]));
-  const double seen = sim.last_forces().max_relative_overlap;
-  if (seen > max_overlap) {
-    // Name the culprit (rare path: serial scans). The force pass saw the
-    // state before the integrator's correction: report the deepest contact
-    // now, or the fastest particle when nothing touches any more.
-    double deepest = 0.0;
-    std::string who;
-    const PairList& pl = sim.neighbors().pairs;
-    for (std::uint32_t i = 0; i < p.size(); ++i)
-      for (std::uint32_t e = pl.row_start[i]; e < pl.row_start[i + 1]; ++e) {
-        const std::uint32_t j = pl.partner[e];
-        const double r = std::min(p.radius[i], p.radius[j]);
-        const double h = (p.radius[i] + p.radius[j] - norm(p.x[i] - p.x[j])) / r;
-        if (h > deepest)
-          deepest = h, who = fmt::format(
-                           "particles {} and {} overlap by {:.0f} % of the smaller "
-                           "radius",
-                           p.id[i], p.id[j], 100.0 * h);
-      }
-    for (std::uint32_t i = 0; i < p.size(); ++i)
-      for_each_wall_entry(p, i, sim.neighbors().walls, sim.walls(),
-                          [&](std::uint32_t, const WallHit&, double h, bool accepted) {
-                            if (accepted && h / p.radius[i] > deepest)
-                              deepest = h / p.radius[i],
-                              who = fmt::format(
-                                  "particle {} overlaps a wall by {:.0f} % of its "
-                                  "radius",
-                                  p.id[i], 100.0 * h / p.radius[i]);
-                          });
-    if (who.empty()) {
-      std::size_t fastest = 0;
-      for (std::size_t i = 1; i < p.size(); ++i)
-        if (norm2(p.v[i]) > norm2(p.v[fastest])) fastest = i;
-      who = fmt::format("particle {} moves at {:.3g} m/s", p.id[fastest], norm(p.v[fastest]));
-    }
-    fail(
-        fmt::format("a contact overlapped by {:.0f} % of a radius (limit {:g} %, "
-                    "simulation.max_overlap); now {}",
-                    100.0 * seen, 100.0 * max_overlap, who));
+/// Wall-clock seconds of a part of the run over all its sessions: what the
+/// checkpoint recorded of the earlier ones, plus this session's.
+struct WallTime {
+  double before = 0.0;
+  Clock::time_point start = Clock::now();
+  double seconds() const {
+    return before + std::chrono::duration<double>(Clock::now() - start).count();
   }
-}
-
-/// The rows of timeseries.csv: energies, contacts and overlap, the position of
-/// every moving body, and (when analysis is on) the paper's measures.
-class Sampler {
- public:
-  Sampler(const WallSet& walls, PaperAnalysis* analysis) : analysis_(analysis) {
-    for (std::size_t b = 0; b < walls.bodies().size(); ++b)
-      if (walls.bodies()[b].motion.type != Motion::Type::kStatic) moving_.push_back(int(b));
-  }
-
-  std::string header(const WallSet& walls) const {
-    std::string h = "t,kinetic_energy,rotational_energy,contacts,max_relative_overlap";
-    for (int b : moving_)
-      h += fmt::format(",{}_displacement", walls.bodies()[std::size_t(b)].name);
-    if (analysis_) h += ",Pi_x,Pi_y,Pi_z,Pi,y_small,y_large,y_all,H_PB,Y_small,Y_large,Y_all";
-    return h + "\n";
-  }
-
-  /// Samples the state (feeding the analysis' accumulators) and formats a row.
-  std::string row(const Simulation& sim, double max_overlap) {
-    const Particles& p = sim.particles();
-    std::string r =
-        fmt::format("{:.12g},{:.17g},{:.17g},{},{:.17g}", sim.time(), p.kinetic_energy(),
-                    p.rotational_energy(), sim.last_forces().contacts(), max_overlap);
-    for (int b : moving_) {
-      const Body& body = sim.walls().bodies()[std::size_t(b)];
-      r += fmt::format(",{:.17g}", dot(sim.walls().body_offset(b), body.motion.direction));
-    }
-    if (analysis_) {
-      const PaperSample s = analysis_->sample(sim.time(), p.id, p.x, p.v, p.radius);
-      const auto& m = s.mixing;
-      const auto& g = s.segregation;
-      r += fmt::format(
-          ",{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:."
-          "17g}",
-          m.pi_x, m.pi_y, m.pi_z, m.pi, g.y_small, g.y_large, g.y_all, g.h_pb, g.Y_small, g.Y_large,
-          g.Y_all);
-    }
-    return r + "\n";
-  }
-
- private:
-  PaperAnalysis* analysis_;
-  std::vector<int> moving_;
 };
 
-/// The paper's measures for this scenario: the box, the radius range of the
-/// distribution (or of the particles read), R_V, grids and seed.
-PaperAnalysisParams analysis_params(const Scenario& sc, const Derived& d) {
-  PaperAnalysisParams a;
-  a.box = sc.domain.size;
-  const bool from_file = !sc.particles.file.empty();
-  a.r_min = from_file ? d.radius_min : sc.particles.radius_min;
-  a.r_max = from_file ? d.radius_max : sc.particles.radius_max;
-  a.r_v = sc.analysis.averaging_radius;
-  a.velocity_cell = sc.analysis.field_cell;
-  a.trajectory_count = std::size_t(sc.analysis.trajectories);
-  a.trajectory_seed = sc.simulation.seed;
-  a.histogram_bins = std::size_t(sc.analysis.histogram_bins);
-  return a;
+/// Something done after steps: what (action) and when (trigger).
+struct Observer {
+  Trigger when;
+  std::function<void(const StepInfo&)> action;
+};
+
+/// One phase of the run. Both phases run the same step loop (Run::advance);
+/// they differ in their end, their start and what observes them.
+struct PhasePlan {
+  PhasePlan(Phase p, const char* what, double seconds, std::uint64_t steps)
+      : phase(p), label(what), duration(seconds), max_steps(steps) {}
+  Phase phase;
+  const char* label;                    ///< for the progress display
+  double duration;                      ///< s, for the progress display
+  std::uint64_t max_steps;              ///< the phase ends with this step at the latest
+  Trigger end_test = Trigger::never();  ///< when to ask `ended`
+  std::function<bool()> ended;          ///< the phase's own end condition, if any
+  std::function<void()> begin;          ///< a fresh start, before step 0 is observed
+  std::vector<Observer> observers;      ///< fire in this order after each step
+};
+
+/// A run: its set-up, state and outputs, and the phases that advance it.
+class Run {
+ public:
+  Run(const Scenario& sc, const RunOptions& opt, Particles particles);
+  Run(const Run&) = delete;  // observers and the guard point into it
+  Run& operator=(const Run&) = delete;
+
+  /// A new run: the output folder (an earlier run is refused unless --overwrite).
+  void create_folder();
+  /// A resumed run: the state of the checkpoint, the outputs it had written.
+  void restore(Checkpoint&& c);
+
+  Phase phase() const { return prog_.phase; }
+  /// The preparation: the bed settles with the bodies at rest, then the
+  /// clock restarts at t = 0.
+  void settle();
+  /// The production: from t = 0 (the initial state written) to the end.
+  void produce();
+  /// The final outputs and summary.json; the checkpoint goes.
+  Json finish();
+
+ private:
+  PhasePlan preparation_plan();
+  PhasePlan production_plan();
+  void advance(PhasePlan& plan);
+  void end_preparation();
+  void start_production();
+
+  // Observers.
+  void write_sample();
+  void write_snapshots(std::uint64_t k);
+  void save_checkpoint();
+  Observer checkpoint_observer(std::uint64_t unit);
+  Observer progress_observer();
+
+  std::string path(const std::string& f) const { return (fs::path(dir_) / f).string(); }
+  void open_vtk();
+  [[noreturn]] void stopped(int sig) const;
+
+  const Scenario& sc_;
+  const RunOptions& opt_;
+  const std::string dir_;
+  const bool show_;  ///< the progress display
+  WallTime wall_;    ///< of the whole run
+  WallTime phase_wall_;
+  const Derived d_;
+  Simulation sim_;
+  const double n_;  ///< particles
+  RunProgress prog_;
+  Checkpointer checkpoints_;
+  BlowUpGuard guard_;
+  std::optional<PaperAnalysis> analysis_;
+  Sampler sampler_;
+  StreamingFile series_;
+  std::vector<std::pair<std::uint64_t, double>> snapshots_;  ///< (step, time), sorted
+  std::optional<VtkSeries> vtk_;
+  Progress progress_{false, "", 0.0};
+  std::uint64_t first_step_ = 0;     ///< of this session in the phase
+  std::optional<Phase> resumed_in_;  ///< the phase a checkpoint resumes, until it runs
+};
+
+std::optional<PaperAnalysis> make_analysis(const Scenario& sc, const Derived& d,
+                                           const Particles& p) {
+  if (!sc.analysis.enabled) return std::nullopt;
+  return PaperAnalysis(analysis_params(sc, d), p.id, p.radius);
 }
 
-std::string snapshot_name(double t) {
-  return fmt::format("particles_t{:g}.csv", t);
+Run::Run(const Scenario& sc, const RunOptions& opt, Particles particles)
+    : sc_(sc),
+      opt_(opt),
+      dir_(opt.out_dir.empty() ? sc.output.dir : opt.out_dir),
+      show_(!opt.quiet && Progress::stdout_is_terminal()),
+      d_(derive(sc, particles)),
+      sim_(std::move(particles), make_walls(sc), make_config(sc, d_)),
+      n_(double(sim_.particles().size())),
+      checkpoints_(dir_, opt.source, d_, sc.output.checkpoint_interval),
+      guard_(sim_, sc.simulation.max_overlap, checkpoints_),
+      // Set up before the preparation (its particle pick and histogram do not
+      // depend on the order or the positions of the particles), so that a bad
+      // analysis is refused before the folder is touched.
+      analysis_(make_analysis(sc, d_, sim_.particles())),
+      sampler_(sim_.walls(), analysis_ ? &*analysis_ : nullptr) {
+  for (double t : sc.output.snapshots)
+    snapshots_.emplace_back(std::uint64_t(std::llround(t / d_.dt)), t);
+  std::sort(snapshots_.begin(), snapshots_.end());
+}
+
+void Run::create_folder() {
+  prepare_output_dir(dir_, opt_.overwrite);
+  open_vtk();
+}
+
+void Run::open_vtk() {
+  if (sc_.output.vtk_interval > 0.0) vtk_.emplace(dir_);
+}
+
+void Run::restore(Checkpoint&& c) {
+  if (c.derived_fingerprint != derived_fingerprint(d_))
+    throw InputError(fmt::format(
+        "{}: the scenario no longer resolves to the run's values (dt, stiffness, particles): "
+        "was its particle file changed?",
+        checkpoints_.path()));
+  restore_simulation(sim_, std::move(c.simulation), checkpoints_.path());
+  prog_ = c.progress;
+  wall_.before = prog_.wall_seconds;
+  resumed_in_ = prog_.phase;
+  if (!opt_.quiet)
+    fmt::print("resuming {} at t = {:.6g} s of the {}, step {}\n", dir_, sim_.time(),
+               prog_.phase == Phase::kPreparation ? "preparation" : "production", prog_.step);
+  std::fflush(stdout);  // seen even if this session is killed too
+  open_vtk();
+  if (prog_.phase != Phase::kProduction) return;
+  if (analysis_) {
+    if (!c.analysis)
+      throw InputError(
+          fmt::format("{}: the checkpoint holds no analysis state", checkpoints_.path()));
+    restore_analysis(*analysis_, std::move(*c.analysis), checkpoints_.path());
+  }
+  if (vtk_) vtk_->restore(std::move(c.vtk_moments));
+  reopen_timeseries(series_, path("timeseries.csv"), prog_.timeseries_bytes);
+}
+
+// --- the phases ---
+
+/// The step loop of every phase. A phase started afresh begins (plan.begin)
+/// and is observed at step 0; a resumed one continues after its checkpoint's
+/// step. After each step the end condition is tested on its schedule, then
+/// every observer whose trigger says so fires, in order. An observer never
+/// sees a step after the last.
+void Run::advance(PhasePlan& plan) {
+  const bool fresh = std::exchange(resumed_in_, std::nullopt) != plan.phase;
+  progress_ = Progress(show_, plan.label, plan.duration);
+  if (fresh && plan.begin) plan.begin();
+  first_step_ = prog_.step;
+  const auto notify = [&](const StepInfo& s) {
+    for (Observer& o : plan.observers)
+      if (o.when(s)) o.action(s);
+  };
+  if (fresh) notify({0, false});
+  for (std::uint64_t k = prog_.step; k < plan.max_steps;) {
+    sim_.step();
+    prog_.step = ++k;
+    prog_.max_overlap_sample =
+        std::max(prog_.max_overlap_sample, sim_.last_forces().max_relative_overlap);
+    StepInfo now{k, k == plan.max_steps};
+    if (plan.ended && plan.end_test(now) && plan.ended()) now.last = true;
+    notify(now);
+    if (now.last) break;
+  }
+  progress_.finish();
+}
+
+PhasePlan Run::preparation_plan() {
+  const Scenario::Preparation& prep = sc_.preparation;
+  const std::uint64_t check_every = steps_in(prep.check_interval, d_.dt);
+  PhasePlan p(Phase::kPreparation, "settling", prep.max_time,
+              std::uint64_t(std::ceil(prep.max_time / d_.dt)));
+  p.begin = [this] { sim_.freeze_bodies(true); };
+  p.end_test = Trigger::periodic(check_every);
+  p.ended = [this, &prep] {
+    prog_.settled = sim_.time() >= prep.min_time &&
+                    sim_.particles().kinetic_energy() / n_ < prep.kinetic_energy;
+    return prog_.settled;
+  };
+  p.observers.push_back({Trigger::always(), [this](const StepInfo&) { guard_.quick_check(); }});
+  p.observers.push_back(
+      {Trigger::periodic(check_every), [this](const StepInfo&) { guard_.check(); }});
+  p.observers.push_back(checkpoint_observer(check_every));
+  if (show_) p.observers.push_back(progress_observer());
+  return p;
+}
+
+void Run::settle() {
+  phase_wall_ = WallTime{prog_.preparation_wall_seconds};
+  PhasePlan plan = preparation_plan();
+  advance(plan);
+  end_preparation();
+}
+
+void Run::end_preparation() {
+  prog_.preparation_steps = prog_.step;
+  prog_.preparation_time = sim_.time();
+  prog_.preparation_kinetic_energy = sim_.particles().kinetic_energy() / n_;
+  prog_.preparation_wall_seconds = phase_wall_.seconds();
+  if (!prog_.settled && !opt_.quiet)
+    fmt::print(stderr,
+               "warning: the bed did not settle within preparation.max_time = {} s (kinetic energy "
+               "{:.3g} J per particle, criterion {:.3g} J); the run starts from this state\n",
+               sc_.preparation.max_time, prog_.preparation_kinetic_energy,
+               sc_.preparation.kinetic_energy);
+  sim_.freeze_bodies(false);
+  sim_.reset_clock(0.0);
+}
+
+PhasePlan Run::production_plan() {
+  PhasePlan p(Phase::kProduction, "run", sc_.simulation.duration, d_.steps);
+  p.begin = [this] { start_production(); };
+  const Trigger samples = Trigger::periodic(d_.sample_every) | Trigger::last();
+  std::vector<std::uint64_t> snapshot_steps;
+  for (const auto& s : snapshots_)
+    snapshot_steps.push_back(s.first);
+  p.observers.push_back({Trigger::always(), [this](const StepInfo&) { guard_.quick_check(); }});
+  p.observers.push_back({samples, [this](const StepInfo&) { guard_.check(); }});
+  p.observers.push_back({samples, [this](const StepInfo&) { write_sample(); }});
+  p.observers.push_back({Trigger::on(std::move(snapshot_steps)),
+                         [this](const StepInfo& s) { write_snapshots(s.step); }});
+  if (vtk_)
+    p.observers.push_back(
+        {Trigger::periodic(steps_in(sc_.output.vtk_interval, d_.dt)),
+         [this](const StepInfo&) { vtk_->write(sim_.particles(), sim_.walls(), sim_.time()); }});
+  p.observers.push_back(checkpoint_observer(d_.sample_every));
+  if (show_) p.observers.push_back(progress_observer());
+  return p;
+}
+
+void Run::produce() {
+  phase_wall_ = WallTime{prog_.production_wall_seconds};
+  PhasePlan plan = production_plan();
+  advance(plan);
+  if (vtk_) vtk_->finish();
+  prog_.production_wall_seconds = phase_wall_.seconds();
+}
+
+/// t = 0 of the production: the initial state, the time series' header.
+void Run::start_production() {
+  write_particle_csv(path("particles_initial.csv"), sim_.particles());
+  series_.open(path("timeseries.csv"));
+  series_.write(sampler_.header(sim_.walls()));
+  prog_.phase = Phase::kProduction;
+  prog_.step = 0;
+  // The preparation's overlaps count in the run's largest; the row of t = 0
+  // shows the state's own.
+  prog_.max_overlap_run = std::max(prog_.max_overlap_run, prog_.max_overlap_sample);
+  prog_.max_overlap_sample = sim_.last_forces().max_relative_overlap;
+}
+
+Json Run::finish() {
+  write_particle_csv(path("particles_final.csv"), sim_.particles());
+  series_.commit();
+  if (analysis_) analysis_->write_files(dir_);
+  const Json summary =
+      run_summary({sc_, dir_, d_, prog_, sim_, analysis_ ? &*analysis_ : nullptr,
+                   vtk_ ? &vtk_->moments() : nullptr, omp_get_max_threads(), wall_.seconds()});
+  write_file_atomically(path("summary.json"), summary.dump());
+  checkpoints_.remove();  // the run is complete: nothing left to resume
+  return summary;
+}
+
+// --- the observers ---
+
+/// A row of timeseries.csv (the analysis sampled with it), and the overlaps.
+void Run::write_sample() {
+  series_.write(sampler_.row(sim_, prog_.max_overlap_sample));
+  series_.flush();  // a row per sample: progress is visible, little is lost on a crash
+  prog_.overlap_sum += sim_.mean_relative_overlap();
+  ++prog_.overlap_samples;
+  prog_.max_overlap_run = std::max(prog_.max_overlap_run, prog_.max_overlap_sample);
+  prog_.max_overlap_sample = 0.0;
+}
+
+/// particles_t<time>.csv of the snapshot times that fall on step k.
+void Run::write_snapshots(std::uint64_t k) {
+  while (prog_.next_snapshot < snapshots_.size() && snapshots_[prog_.next_snapshot].first <= k) {
+    const auto& [step, t] = snapshots_[prog_.next_snapshot];
+    if (step == k)
+      write_particle_csv(path(fmt::format("particles_t{:g}.csv", t)), sim_.particles());
+    ++prog_.next_snapshot;
+  }
+}
+
+/// A checkpoint of the state now, which passed the blow-up guard. The
+/// analysis and the ParaView series exist from t = 0 of the production.
+void Run::save_checkpoint() {
+  guard_.check();
+  series_.sync();
+  prog_.timeseries_bytes = std::uint64_t(series_.size());
+  prog_.wall_seconds = wall_.seconds();
+  const bool production = prog_.phase == Phase::kProduction;
+  (production ? prog_.production_wall_seconds : prog_.preparation_wall_seconds) =
+      phase_wall_.seconds();
+  checkpoints_.write(prog_, sim_, production && analysis_ ? &analysis_->state() : nullptr,
+                     production && vtk_ ? &vtk_->moments() : nullptr);
+}
+
+/// Checkpoints at the phase's start, every output.checkpoint_interval (in
+/// steps a multiple of `unit`: the phase's samples or settling checks) and
+/// when a SIGINT or SIGTERM asks the run to stop, which it then does. Never
+/// after a phase's last step: a resumed run then always takes a step before
+/// it reads last_forces(), which a checkpoint does not hold.
+Observer Run::checkpoint_observer(std::uint64_t unit) {
+  return {
+      (Trigger::start() | Trigger::periodic(checkpoints_.every(unit)) | Trigger::stop_requested()) &
+          !Trigger::last(),
+      [this](const StepInfo&) {
+        save_checkpoint();
+        if (const int sig = stop_signal()) stopped(sig);
+      }};
+}
+
+/// The progress display, a few times a second of wall-clock time.
+Observer Run::progress_observer() {
+  return {Trigger::wall_clock(0.25), [this](const StepInfo& s) {
+            progress_.update(sim_.time(), double(s.step - first_step_) * n_);
+          }};
 }
 
 /// Stops the run politely after a signal: the checkpoint is written, the
 /// time series synced (timeseries.csv.part holds every sample so far).
-[[noreturn]] void stopped(int sig, const Simulation& sim, const std::string& dir) {
+void Run::stopped(int sig) const {
   throw RunError(fmt::format("{} at t = {:.6g} s; the run's state is saved. Continue "
                              "it with: demix resume {}",
-                             stop_signal_name(sig), sim.time(), dir),
+                             stop_signal_name(sig), sim_.time(), dir_),
                  stop_exit_code(sig));
 }
 
-/// The run, fresh or resumed from a checkpoint.
+/// The run, fresh or resumed from a checkpoint: set up, then the same phases.
 Json run(const Scenario& sc, const RunOptions& opt, Checkpoint* resume) {
-  const auto t_start = Clock::now();
+  const StopSignalScope signals;  // SIGINT, SIGTERM: stop at the next step, saved
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
-  const std::string dir = opt.out_dir.empty() ? sc.output.dir : opt.out_dir;
-  const auto path = [&](const std::string& f) { return (fs::path(dir) / f).string(); };
-  const bool show = !opt.quiet && Progress::stdout_is_terminal();
-  const StopSignalScope signals;
-
-  // --- set-up ---
-  Particles particles = make_particles(sc);
-  const Derived d = derive(sc, particles);
-  if (!resume) prepare_output_dir(dir, opt.overwrite);
-  Simulation sim(std::move(particles), make_walls(sc), make_config(sc, d));
-  const double n = double(sim.particles().size());
-  Checkpointer checkpoints(dir, opt.source, d, sc.output.checkpoint_interval);
-  const auto blow_up_check = [&] {
-    check_blow_up(sim, sc.simulation.max_overlap, checkpoints.kept_note());
-  };
-  RunProgress prog;
-  if (resume) {
-    if (resume->derived_fingerprint != derived_fingerprint(d))
-      throw InputError(fmt::format(
-          "{}: the scenario no longer resolves to the run's values (dt, stiffness, particles): "
-          "was its particle file changed?",
-          checkpoints.path()));
-    restore_simulation(sim, std::move(resume->simulation), checkpoints.path());
-    prog = resume->progress;
-    if (!opt.quiet)
-      fmt::print("resuming {} at t = {:.6g} s of the {}, step {}\n", dir, sim.time(),
-                 prog.phase == RunProgress::Phase::kPreparation ? "preparation" : "production",
-                 prog.step);
-    std::fflush(stdout);  // seen even if this session is killed too
-  }
-  const double wall_before = prog.wall_seconds;  // of the sessions before this one
-
-  Json summary = Json::object();
-  summary["demix_version"] = DEMIX_VERSION;
-  {
-    Scenario echoed = sc;  // the folder written to, which --out may have changed
-    echoed.output.dir = dir;
-    summary["scenario"] = scenario_json(echoed);
-  }
-  Json derived = derived_json(d);
-  summary["derived"] = derived;
-  summary["contact_time"] = d.contact_time;
-  summary["dt"] = d.dt;
-  summary["steps"] = d.steps;
-  summary["k_n"] = d.k_n;
-  summary["k_t"] = d.k_t;
-  summary["gamma_n"] = d.gamma_n;
-  summary["gamma_t"] = d.gamma_t;
-  summary["threads"] = omp_get_max_threads();
-
-  // --- preparation: settle with the bodies at rest ---
-  const bool preparing = prog.phase == RunProgress::Phase::kPreparation;
-  if (sc.preparation.settle && preparing) {
-    const auto t0 = Clock::now();
-    const double wall_prep_before = prog.preparation_wall_seconds;
-    const auto save = [&](std::uint64_t k) {
-      prog.step = k;
-      prog.preparation_wall_seconds = wall_prep_before + seconds_since(t0);
-      prog.wall_seconds = wall_before + seconds_since(t_start);
-      checkpoints.write(prog, sim, nullptr);
-    };
-    const std::uint64_t check_every = std::max<std::uint64_t>(
-        1, std::uint64_t(std::llround(sc.preparation.check_interval / d.dt)));
-    const std::uint64_t save_every = checkpoints.every(check_every);
-    const std::uint64_t max_steps = std::uint64_t(std::ceil(sc.preparation.max_time / d.dt));
-    Progress progress(show, "settling", sc.preparation.max_time);
-    std::uint64_t k = prog.step;
-    if (!resume) {
-      sim.freeze_bodies(true);
-      save(0);
-    }
-    double ke = 0.0;
-    while (k < max_steps) {
-      sim.step();
-      ++k;
-      prog.max_overlap_run = std::max(prog.max_overlap_run, sim.last_forces().max_relative_overlap);
-      if (k % check_every == 0) {
-        blow_up_check();
-        ke = sim.particles().kinetic_energy() / n;
-        progress.update(sim.time(), double(k) * n);
-        if (sim.time() >= sc.preparation.min_time && ke < sc.preparation.kinetic_energy) {
-          prog.settled = true;
-          break;
-        }
-        if (save_every && k % save_every == 0 && k < max_steps) save(k);
-      }
-      // Never a checkpoint after a phase's last step (here and below): a
-      // resumed run then always takes a step before it reads last_forces(),
-      // which a checkpoint does not hold.
-      if (const int sig = stop_signal(); sig && k < max_steps) {
-        blow_up_check();
-        save(k);
-        stopped(sig, sim, dir);
-      }
-    }
-    progress.finish();
-    prog.preparation_steps = k;
-    prog.preparation_time = sim.time();
-    prog.preparation_kinetic_energy = sim.particles().kinetic_energy() / n;
-    prog.preparation_wall_seconds = wall_prep_before + seconds_since(t0);
-    if (!prog.settled && !opt.quiet)
-      fmt::print(
-          stderr,
-          "warning: the bed did not settle within preparation.max_time = {} s (kinetic energy "
-          "{:.3g} J per particle, criterion {:.3g} J); the run starts from this state\n",
-          sc.preparation.max_time, prog.preparation_kinetic_energy, sc.preparation.kinetic_energy);
-    sim.freeze_bodies(false);
-    sim.reset_clock(0.0);
-  }
-  {
-    Json& prep = summary["preparation"];
-    prep["settle"] = sc.preparation.settle;
-    if (sc.preparation.settle) {
-      prep["settled"] = prog.settled;
-      prep["time"] = prog.preparation_time;
-      prep["steps"] = prog.preparation_steps;
-      prep["kinetic_energy_per_particle"] = prog.preparation_kinetic_energy;
-      prep["wall_seconds"] = prog.preparation_wall_seconds;
-      prep["particle_steps_per_second"] =
-          double(prog.preparation_steps) * n / std::max(1e-9, prog.preparation_wall_seconds);
-    }
-  }
-
-  // --- production ---
-  std::optional<PaperAnalysis> analysis;
-  if (sc.analysis.enabled) {
-    const Particles& p = sim.particles();
-    analysis.emplace(analysis_params(sc, d), p.id, p.radius);
-  }
-  Sampler sampler(sim.walls(), analysis ? &*analysis : nullptr);
-  StreamingFile series;
-  std::vector<std::pair<std::uint64_t, double>> snapshots;
-  for (double t : sc.output.snapshots)
-    snapshots.emplace_back(std::uint64_t(std::llround(t / d.dt)), t);
-  std::sort(snapshots.begin(), snapshots.end());
-  const auto write_due_snapshots = [&](std::uint64_t k) {
-    while (prog.next_snapshot < snapshots.size() && snapshots[prog.next_snapshot].first <= k) {
-      if (snapshots[prog.next_snapshot].first == k)
-        write_particle_csv(path(snapshot_name(snapshots[prog.next_snapshot].second)),
-                           sim.particles());
-      ++prog.next_snapshot;
-    }
-  };
-
-  // ParaView series (output.vtk_interval > 0): every vtk_every steps from t = 0.
-  std::optional<VtkSeries> vtk;
-  std::uint64_t vtk_every = 0;
-  if (sc.output.vtk_interval > 0.0) {
-    vtk.emplace(dir);
-    vtk_every =
-        std::max<std::uint64_t>(1, std::uint64_t(std::llround(sc.output.vtk_interval / d.dt)));
-  }
-
-  const auto t_prod = Clock::now();
-  const double wall_prod_before = prog.production_wall_seconds;
-  const auto save = [&](std::uint64_t k) {
-    series.sync();
-    prog.step = k;
-    prog.timeseries_bytes = std::uint64_t(series.size());
-    prog.production_wall_seconds = wall_prod_before + seconds_since(t_prod);
-    prog.wall_seconds = wall_before + seconds_since(t_start);
-    checkpoints.write(prog, sim, analysis ? &analysis->state() : nullptr,
-                      vtk ? &vtk->moments() : nullptr);
-  };
-  if (preparing) {
-    write_particle_csv(path("particles_initial.csv"), sim.particles());
-    series.open(path("timeseries.csv"));
-    series.write(sampler.header(sim.walls()));
-    series.write(sampler.row(sim, sim.last_forces().max_relative_overlap));
-    prog.overlap_sum = sim.mean_relative_overlap();
-    prog.overlap_samples = 1;
-    write_due_snapshots(0);
-    if (vtk) vtk->write(sim.particles(), sim.walls(), sim.time());
-    prog.phase = RunProgress::Phase::kProduction;
-    save(0);  // the end of the preparation
-  } else {
-    if (analysis) {
-      if (!resume->analysis)
-        throw InputError(
-            fmt::format("{}: the checkpoint holds no analysis state", checkpoints.path()));
-      restore_analysis(*analysis, std::move(*resume->analysis), checkpoints.path());
-    }
-    if (vtk) vtk->restore(std::move(resume->vtk_moments));
-    reopen_timeseries(series, path("timeseries.csv"), prog.timeseries_bytes);
-  }
-
-  Progress progress(show, "run", sc.simulation.duration);
-  const std::uint64_t save_every = checkpoints.every(d.sample_every);
-  for (std::uint64_t k = prog.step + 1; k <= d.steps; ++k) {
-    sim.step();
-    prog.max_overlap_sample =
-        std::max(prog.max_overlap_sample, sim.last_forces().max_relative_overlap);
-    if (sim.last_forces().max_relative_overlap > sc.simulation.max_overlap) blow_up_check();
-    const bool sample = k % d.sample_every == 0 || k == d.steps;
-    if (sample) {
-      blow_up_check();
-      series.write(sampler.row(sim, prog.max_overlap_sample));
-      series.flush();  // a row per sample: progress is visible, little is lost on a crash
-      prog.overlap_sum += sim.mean_relative_overlap();
-      ++prog.overlap_samples;
-      prog.max_overlap_run = std::max(prog.max_overlap_run, prog.max_overlap_sample);
-      prog.max_overlap_sample = 0.0;
-      progress.update(sim.time(), double(k) * n);
-    }
-    write_due_snapshots(k);
-    if (vtk && k % vtk_every == 0) vtk->write(sim.particles(), sim.walls(), sim.time());
-    if (sample && save_every && k % save_every == 0 && k < d.steps) save(k);
-    if (const int sig = stop_signal(); sig && k < d.steps) {
-      blow_up_check();
-      save(k);
-      stopped(sig, sim, dir);
-    }
-  }
-  progress.finish();
-  if (vtk) {
-    vtk->finish();
-    summary["vtk_files"] = std::uint64_t(vtk->moments().size());
-  }
-  const double prod_seconds = wall_prod_before + seconds_since(t_prod);
-
-  // --- outputs ---
-  write_particle_csv(path("particles_final.csv"), sim.particles());
-  series.commit();
-  if (analysis) {
-    analysis->write_files(dir);
-    const PbResult pb = analysis->pb();
-    summary["P_B"] = pb.pb;
-    summary["P_B_x"] = pb.pb_x;
-    summary["P_B_y"] = pb.pb_y;
-    summary["P_B_z"] = pb.pb_z;
-  }
-  summary["final_time"] = sim.time();
-  summary["final_kinetic_energy"] = sim.particles().kinetic_energy();
-  summary["final_rotational_energy"] = sim.particles().rotational_energy();
-  summary["max_relative_overlap"] = prog.max_overlap_run;
-  summary["mean_relative_overlap"] = prog.overlap_sum / double(prog.overlap_samples);
-  summary["neighbor_rebuilds"] = sim.neighbors().rebuilds();
-  summary["production_wall_seconds"] = prod_seconds;
-  summary["particle_steps_per_second"] = n * double(d.steps) / std::max(prod_seconds, 1e-9);
-  summary["wall_seconds"] = wall_before + seconds_since(t_start);
-  write_file_atomically(path("summary.json"), summary.dump());
-  checkpoints.remove();  // the run is complete: nothing left to resume
-  return summary;
+  Run r(sc, opt, make_particles(sc));
+  if (resume)
+    r.restore(std::move(*resume));
+  else
+    r.create_folder();
+  if (r.phase() == Phase::kPreparation && sc.preparation.settle) r.settle();
+  r.produce();
+  return r.finish();
 }
 
 }  // namespace

@@ -1,0 +1,84 @@
+#include "demix/run/summary.hpp"
+
+#include <algorithm>
+
+#include "demix/scenario/scenario_json.hpp"
+
+namespace demix {
+
+namespace {
+
+/// The derived values, whole and the main ones at the top level.
+void add_derived(Json& s, const Derived& d) {
+  s["derived"] = derived_json(d);
+  s["contact_time"] = d.contact_time;
+  s["dt"] = d.dt;
+  s["steps"] = d.steps;
+  s["k_n"] = d.k_n;
+  s["k_t"] = d.k_t;
+  s["gamma_n"] = d.gamma_n;
+  s["gamma_t"] = d.gamma_t;
+}
+
+Json preparation_json(const Scenario::Preparation& prep, const RunProgress& p, double n) {
+  Json j = Json::object();
+  j["settle"] = prep.settle;
+  if (!prep.settle) return j;
+  j["settled"] = p.settled;
+  j["time"] = p.preparation_time;
+  j["steps"] = p.preparation_steps;
+  j["kinetic_energy_per_particle"] = p.preparation_kinetic_energy;
+  j["wall_seconds"] = p.preparation_wall_seconds;
+  j["particle_steps_per_second"] =
+      double(p.preparation_steps) * n / std::max(1e-9, p.preparation_wall_seconds);
+  return j;
+}
+
+/// The paper's measures of the whole run (docs/analysis.md): every measure
+/// summary.json reports goes here.
+void add_measures(Json& s, const PaperAnalysis& analysis) {
+  const PbResult pb = analysis.pb();
+  s["P_B"] = pb.pb;
+  s["P_B_x"] = pb.pb_x;
+  s["P_B_y"] = pb.pb_y;
+  s["P_B_z"] = pb.pb_z;
+}
+
+void add_final_state(Json& s, const RunRecord& r) {
+  const RunProgress& p = r.progress;
+  s["final_time"] = r.sim.time();
+  s["final_kinetic_energy"] = r.sim.particles().kinetic_energy();
+  s["final_rotational_energy"] = r.sim.particles().rotational_energy();
+  s["max_relative_overlap"] = p.max_overlap_run;
+  s["mean_relative_overlap"] = p.overlap_sum / double(p.overlap_samples);
+  s["neighbor_rebuilds"] = r.sim.neighbors().rebuilds();
+}
+
+void add_timing(Json& s, const RunRecord& r) {
+  const double production = r.progress.production_wall_seconds;
+  const double n = double(r.sim.particles().size());
+  s["production_wall_seconds"] = production;
+  s["particle_steps_per_second"] = n * double(r.derived.steps) / std::max(production, 1e-9);
+  s["wall_seconds"] = r.wall_seconds;
+}
+
+}  // namespace
+
+Json run_summary(const RunRecord& r) {
+  Json s = Json::object();
+  s["demix_version"] = DEMIX_VERSION;
+  Scenario echoed = r.scenario;  // the folder written to, which --out may have changed
+  echoed.output.dir = r.dir;
+  s["scenario"] = scenario_json(echoed);
+  add_derived(s, r.derived);
+  s["threads"] = r.threads;
+  s["preparation"] =
+      preparation_json(r.scenario.preparation, r.progress, double(r.sim.particles().size()));
+  if (r.vtk) s["vtk_files"] = std::uint64_t(r.vtk->size());
+  if (r.analysis) add_measures(s, *r.analysis);
+  add_final_state(s, r);
+  add_timing(s, r);
+  return s;
+}
+
+}  // namespace demix

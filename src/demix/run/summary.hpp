@@ -1,0 +1,30 @@
+// summary.json of a run (README.md, "Outputs"): built in one place, from the
+// record of a complete run.
+#pragma once
+
+#include <string>
+
+#include "demix/analysis/paper_analysis.hpp"
+#include "demix/engine/simulation.hpp"
+#include "demix/io/json.hpp"
+#include "demix/run/checkpoint.hpp"
+#include "demix/scenario/scenario.hpp"
+
+namespace demix {
+
+/// Everything summary.json reports, at the end of a complete run.
+struct RunRecord {
+  const Scenario& scenario;
+  const std::string& dir;  ///< the folder written (echoed as output.dir)
+  const Derived& derived;
+  const RunProgress& progress;                  ///< the preparation's results, overlaps, wall times
+  const Simulation& sim;                        ///< the final state
+  const PaperAnalysis* analysis = nullptr;      ///< the paper's measures, or null
+  const std::vector<VtkMoment>* vtk = nullptr;  ///< the ParaView series, or null
+  int threads = 1;
+  double wall_seconds = 0.0;  ///< of the whole run, over every session
+};
+
+Json run_summary(const RunRecord& r);
+
+}  // namespace demix
