@@ -1,6 +1,7 @@
 # demix: the two commands of the README, and a few more.
 #   make         install missing Debian packages, build
-#   make paper   ... and run the paper's study into out/paper/
+#   make paper   ... and run the paper's study into out/paper/: continues an
+#                interrupted study; on a complete one, says where the report is
 #   make test    ... and run the whole test suite, then again under
 #                AddressSanitizer + UBSan (clang, preset asan, in build-asan/)
 #                with the fuzzers for a bounded time
@@ -27,8 +28,10 @@ asan: deps
 	cmake --preset asan -DDEMIX_FUZZ_SECONDS=$(FUZZ_SECONDS)
 	cmake --build --preset asan -j $(JOBS)
 
+# Never --overwrite: typed again, it continues the study (or, complete, says
+# where its report is); it refuses a folder holding something else.
 paper: build
-	./$(BUILD)/demix paper --out out/paper --overwrite
+	./$(BUILD)/demix paper --out out/paper
 
 # OMP_WAIT_POLICY=PASSIVE: tests run side by side (-j), each with OpenMP
 # threads; spinning threads slow each other down several times over.

@@ -5,6 +5,7 @@
 //   demix validate SCENARIO.toml [--set k=v]...
 //   demix resume DIR [--threads N] [--quiet]
 //   demix paper [--out DIR] [--quick] [--quiet] [--overwrite | --resume] [--set k=v]...
+//               (continues the folder's study, or leaves a complete one alone)
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
@@ -121,24 +122,27 @@ int main(int argc, char** argv) {
   resume_cmd->add_flag("--quiet", opt.quiet, "No progress display");
 
   PaperStudyOptions paper;
-  paper.scenario = DEMIX_SOURCE_DIR "/scenarios/paper.toml";
+  paper.study.scenario = DEMIX_SOURCE_DIR "/scenarios/paper.toml";
   paper.figures_script = DEMIX_SOURCE_DIR "/tools/paper_figures.py";
   CLI::App* paper_cmd = app.add_subcommand(
-      "paper", "Run the paper's study (mu = 0.2, 0.5, 0.8), draw its figures and report");
+      "paper",
+      "Run the paper's study (mu = 0.2, 0.5, 0.8), draw its figures and report; continue the "
+      "folder's study if it holds one, do nothing if it is complete");
   paper_cmd->add_option("--out", paper.out_dir, "Output folder")->capture_default_str();
-  paper_cmd->add_option("--scenario", paper.scenario, "The study's scenario")
-      ->capture_default_str();
-  paper_cmd->add_flag("--quick", paper.quick,
-                      "A short study for a first look (10 s of stirring per run)");
-  paper_cmd->add_option("--set", paper.overrides,
-                        "Override a scenario key in every run (repeatable)");
+  CLI::Option* paper_scenario =
+      paper_cmd->add_option("--scenario", paper.study.scenario, "The study's scenario")
+          ->capture_default_str();
+  CLI::Option* paper_quick = paper_cmd->add_flag(
+      "--quick", paper.study.quick, "A short study for a first look (10 s of stirring per run)");
+  CLI::Option* paper_sets = paper_cmd->add_option(
+      "--set", paper.study.overrides, "Override a scenario key in every run (repeatable)");
   paper_cmd->add_flag("--quiet", paper.quiet, "No progress display");
-  CLI::Option* paper_overwrite = paper_cmd->add_flag("--overwrite", paper.overwrite,
-                                                     "Replace the outputs of an earlier study");
+  CLI::Option* paper_overwrite = paper_cmd->add_flag(
+      "--overwrite", paper.overwrite, "Replace whatever the folder holds with a new study");
   paper_cmd
       ->add_flag("--resume", paper.resume,
-                 "Continue a stopped or killed study from its runs' latest checkpoints "
-                 "(give the same options as the first time)")
+                 "Continue the folder's study with the options it was started with "
+                 "(recorded in study.json)")
       ->excludes(paper_overwrite);
 
   try {
@@ -157,6 +161,8 @@ int main(int argc, char** argv) {
     if (*validate_cmd) return validate(file, sets);
     if (*resume_cmd) return resume(resume_dir, opt);
     if (*paper_cmd) {
+      paper.given = {paper_scenario->count() > 0, paper_quick->count() > 0,
+                     paper_sets->count() > 0};
       paper.executable = fs_self();
       return run_paper_study(paper);
     }

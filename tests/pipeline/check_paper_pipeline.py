@@ -11,9 +11,12 @@ figure, report.html and claims.json.
 
 Then the same study again, killed (SIGKILL to the whole process group) while
 its runs are under way, one run's checkpoint deleted as if it had been killed
-before its first one, and continued with `demix paper --resume`: every run's
-particles_final.csv and timeseries.csv are byte-identical to those of the
-uninterrupted study.
+before its first one; continued by `demix paper` with the same options (what
+`make paper` does) and stopped by a SIGINT; then resumed with
+`demix paper --resume` and no options: every run's particles_final.csv and
+timeseries.csv are byte-identical to those of the uninterrupted study, and
+study.json's wall time is the sum of the three sessions'. Typed again on the
+complete study, `demix paper` says so and changes nothing.
 """
 import csv
 import json
@@ -89,14 +92,34 @@ def read_bytes(path):
         return None
 
 
-def check_kill_and_resume(demix, reference):
-    """Kills a second study while its runs are under way, then resumes it."""
-    out = reference + "_killed"
-    shutil.rmtree(out, ignore_errors=True)
+def demix_processes(folder):
+    """Processes whose command line names `folder` (runs left behind)."""
+    found = []
+    for pid in filter(str.isdigit, os.listdir("/proc")):
+        try:
+            with open(f"/proc/{pid}/cmdline", "rb") as f:
+                if folder.encode() in f.read():
+                    found.append(int(pid))
+        except OSError:
+            pass
+    return found
+
+
+def study_json(out):
+    with open(os.path.join(out, "study.json")) as f:
+        return json.load(f)
+
+
+def kill_while_under_way(demix, out):
+    """Session 1: a study killed (SIGKILL to the whole process group) while its
+    runs are under way. Returns the state at the kill, the run to start again,
+    the runs to resume with their particles_initial.csv's time, and how long
+    the session ran."""
     rng = random.Random(7)
-    state, restarted, resumed = None, None, []
+    state, restarted, initial, seconds = None, None, {}, 0.0
     for attempt in range(5):
         shutil.rmtree(out, ignore_errors=True)
+        t0 = time.monotonic()
         p = subprocess.Popen([demix, "paper", "--out", out, *REDUCED], start_new_session=True)
         deadline = time.monotonic() + 120
         # Until every run has a checkpoint and two are in their production.
@@ -108,6 +131,7 @@ def check_kill_and_resume(demix, reference):
         time.sleep(rng.uniform(0.0, 0.3))
         os.killpg(p.pid, signal.SIGKILL)
         p.wait()
+        seconds = time.monotonic() - t0
         state = {m: ("complete" if os.path.exists(os.path.join(out, m, "summary.json"))
                      else "checkpoint" if os.path.exists(os.path.join(out, m, "checkpoint.bin"))
                      else "nothing") for m in RUNS}
@@ -125,18 +149,61 @@ def check_kill_and_resume(demix, reference):
             except OSError:
                 pass
         under_way = [m for m in RUNS if state[m] == "checkpoint"]
-        # One run as if killed before its first checkpoint (--resume starts it
-        # again): the least advanced one; the others are resumed.
+        # One run as if killed before its first checkpoint (the study starts
+        # it again): the least advanced one; the others are resumed.
         if len(under_way) >= 2:
             restarted = min(under_way, key=lambda m: m in initial)
-            resumed = [m for m in under_way if m != restarted and m in initial]
-            if resumed:
-                break
-    check(bool(resumed), f"kill/resume: no moment found with runs under way ({state})")
-    if not resumed:
+            initial.pop(restarted, None)
+            if initial:
+                return state, restarted, initial, seconds
+    return state, None, {}, seconds
+
+
+def stop_with_sigint(demix, out, restarted):
+    """Session 2: `demix paper` with the study's options (what `make paper`
+    does) continues it; a second one in the folder is refused meanwhile; a
+    SIGINT to the study alone (not its group) stops it: exit 130, every run at
+    a checkpoint, no run left behind. Returns how long the session ran."""
+    t0 = time.monotonic()
+    p = subprocess.Popen([demix, "paper", "--out", out, *REDUCED], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True)
+    checkpoint = os.path.join(out, restarted, "checkpoint.bin")
+    while not os.path.exists(checkpoint) and p.poll() is None and time.monotonic() - t0 < 120:
+        time.sleep(0.01)
+    r = subprocess.run([demix, "paper", "--out", out, "--resume"], capture_output=True, text=True)
+    check(r.returncode == 2 and "another demix paper" in r.stderr,
+          f"a second demix paper in a busy folder: exit {r.returncode}: {r.stderr}")
+    p.send_signal(signal.SIGINT)
+    _, err = p.communicate(timeout=300)
+    seconds = time.monotonic() - t0
+    check(p.returncode == 130, f"SIGINT to demix paper: exit {p.returncode}: {err}")
+    check(f"demix paper --out {out} --resume" in err, f"SIGINT: no hint how to continue: {err}")
+    check(study_json(out)["status"] == "stopped", "SIGINT: study.json does not say stopped")
+    for m in RUNS:
+        check(any(os.path.exists(os.path.join(out, m, f))
+                  for f in ("checkpoint.bin", "summary.json")), f"SIGINT: {m} holds no checkpoint")
+    check(not demix_processes(out), f"SIGINT: processes left running: {demix_processes(out)}")
+    return seconds
+
+
+def check_kill_and_resume(demix, reference):
+    """A study killed, continued and stopped, then resumed without options:
+    byte-identical to the uninterrupted one, study.json's wall time the sum of
+    the sessions'; complete, it is left alone."""
+    out = reference + "_killed"
+    state, restarted, initial, t1 = kill_while_under_way(demix, out)
+    check(restarted is not None, f"kill/resume: no moment found with runs under way ({state})")
+    if restarted is None:
         return
     os.remove(os.path.join(out, restarted, "checkpoint.bin"))
-    r = subprocess.run([demix, "paper", "--out", out, "--resume", *REDUCED])
+    r = subprocess.run([demix, "paper", "--out", out, "--resume", "--set", "particles.count=301"],
+                       capture_output=True, text=True)
+    check(r.returncode == 2 and "particles.count=301" in r.stderr,
+          f"--resume with a contradicting --set: exit {r.returncode}: {r.stderr}")
+    t2 = stop_with_sigint(demix, out, restarted)
+    t0 = time.monotonic()
+    r = subprocess.run([demix, "paper", "--out", out, "--resume", "--quiet"])  # no options
+    t3 = time.monotonic() - t0
     check(r.returncode == 0, f"demix paper --resume exited with {r.returncode} (state {state})")
     for m in RUNS:
         for f in ("particles_final.csv", "timeseries.csv"):
@@ -144,11 +211,28 @@ def check_kill_and_resume(demix, reference):
             check(a is not None and a == b,
                   f"kill/resume: {m}/{f} differs from the uninterrupted study "
                   f"({state[m]} at the kill{', restarted' if m == restarted else ''})")
-    for m in resumed:
-        check(os.stat(os.path.join(out, m, "particles_initial.csv")).st_mtime_ns == initial[m],
+    for m, mtime in initial.items():
+        check(os.stat(os.path.join(out, m, "particles_initial.csv")).st_mtime_ns == mtime,
               f"kill/resume: {m} was started again, not resumed")
     check(os.path.isfile(os.path.join(out, "report.html")), "kill/resume: no report.html")
-    print(f"kill/resume: state at the kill {state}; {restarted} restarted, {resumed} resumed")
+    study = study_json(out)
+    # The killed session counts up to its last record (every 2 s), so up to
+    # 2 s and a poll interval less; process start-up is not counted.
+    total = t1 + t2 + t3
+    check(study["status"] == "complete" and study["sessions"] == 3,
+          f"study.json: status {study['status']}, {study['sessions']} sessions")
+    check(total - 3.0 <= study["wall_seconds"] <= total + 0.5,
+          f"study.json: wall_seconds {study['wall_seconds']:.2f}, sessions took {t1:.2f} + "
+          f"{t2:.2f} + {t3:.2f} s")
+    with open(os.path.join(out, "study.json"), "rb") as f:
+        before = f.read()
+    r = subprocess.run([demix, "paper", "--out", out, *REDUCED], capture_output=True, text=True)
+    check(r.returncode == 0 and "the study is complete" in r.stdout
+          and read_bytes(os.path.join(out, "study.json")) == before,
+          f"a complete study again: exit {r.returncode}: {r.stdout} {r.stderr}")
+    print(f"kill/resume: state at the kill {state}; {restarted} restarted, {sorted(initial)} "
+          f"resumed; sessions {t1:.1f} + {t2:.1f} + {t3:.1f} s, study.json "
+          f"{study['wall_seconds']:.1f} s")
     shutil.rmtree(out, ignore_errors=True)
 
 

@@ -6,8 +6,11 @@ usage: run_safety.py DEMIX WORKDIR TEST
 
 TEST is one of:
   kill      SIGKILL at random moments (the run, then each resume), resume until
-            done: outputs byte-identical to an uninterrupted run
-  sigint    SIGINT mid-run: exit 130, a resume hint, then resume: identical
+            done: outputs byte-identical to an uninterrupted run; every trial
+            is interrupted (a run that ends first is tried again, earlier)
+  sigint    SIGINT mid-run: exit 130, a resume hint, the checkpoint and the
+            series synced so far, then resume: identical; every trial
+            interrupted
   sigterm   the same with SIGTERM: exit 143
   damaged   a damaged or foreign checkpoint.bin is refused (exit 2); a folder
             without one says so
@@ -115,6 +118,24 @@ def kill_after(p, delay, log, what):
     return True
 
 
+# A trial whose run ends before its kill or signal tests nothing: it is tried
+# again, earlier, up to this many times.
+ATTEMPTS = 6
+
+
+def killed_run(out, first, log):
+    """The run of a kill trial, killed at `first` s or, if it ended before,
+    again earlier (at 0.8 of how long it ran)."""
+    for _ in range(ATTEMPTS):
+        shutil.rmtree(out, ignore_errors=True)
+        t0 = time.time()
+        if not run_killed(out, first, log):
+            return
+        first = 0.8 * min(first, time.time() - t0)
+        log.append("again, earlier")
+    fail(f"{out}: the run ended before every kill ({'; '.join(log)})")
+
+
 def test_kill():
     ref, seconds = reference()
     rng = random.Random(20240607)
@@ -125,12 +146,13 @@ def test_kill():
     # The sanitizer build (5 times slower) tries fewer: DEMIX_SAFETY_TRIALS.
     trials = int(os.environ.get("DEMIX_SAFETY_TRIALS", len(firsts)))
     firsts = firsts[::max(1, len(firsts) // trials)][:trials]
+    interrupted, kills = 0, 0
     for trial, first in enumerate(firsts):
         out = os.path.join(WORK, f"kill{trial}")
-        shutil.rmtree(out, ignore_errors=True)
         log = []
-        done = run_killed(out, first, log)
-        kills = 0
+        killed_run(out, first, log)
+        resumes = 0
+        done = False
         while not done:
             if not os.path.exists(os.path.join(out, "checkpoint.bin")) and \
                     not os.path.exists(os.path.join(out, "summary.json")):
@@ -141,20 +163,52 @@ def test_kill():
                     fail(f"resume without a checkpoint: exit {r.returncode}: {r.stderr}")
                 done = run_killed(out, 600, log)
                 continue
-            p = start("resume", out, "--threads", str(1 + kills % 2))
+            p = start("resume", out, "--threads", str(1 + resumes % 2))
             # Resumes are killed too, at random, for the first two.
-            delay = rng.uniform(0.05, 0.7) * seconds if kills < 2 else 600
+            delay = rng.uniform(0.05, 0.7) * seconds if resumes < 2 else 600
             done = kill_after(p, delay, log, "resume")
-            kills += 1
+            resumes += 1
         same_as_reference(ref, out)
+        interrupted += 1
+        kills += sum("killed" in entry for entry in log)
         print(f"trial {trial}: " + "; ".join(log) + ": identical")
+    if interrupted != len(firsts) or kills < len(firsts):
+        fail(f"{interrupted} of {len(firsts)} trials interrupted, {kills} kills")
+    print(f"{interrupted} of {len(firsts)} trials interrupted, {kills} kills in all")
 
 
-def test_signal(sig, code):
-    ref, seconds = reference()
-    rng = random.Random(sig)
-    for trial, frac in enumerate((0.2, 0.5, rng.uniform(0.3, 0.9))):
-        out = os.path.join(WORK, f"{signal.Signals(sig).name}{trial}")
+SAMPLE_INTERVAL = float(re.search(r"^sample_interval = (\S+)", open(SCENARIO).read(),
+                                  re.M).group(1))
+
+
+def check_stopped(ref, out, err):
+    """What a polite stop leaves: the checkpoint and, once the production has
+    begun, timeseries.csv.part synced: the uninterrupted run's rows up to the
+    stop. Returns the phase it stopped in."""
+    if not os.path.exists(os.path.join(out, "checkpoint.bin")):
+        fail("a stopped run left no checkpoint")
+    part = os.path.join(out, "timeseries.csv.part")
+    if not os.path.exists(os.path.join(out, "particles_initial.csv")):
+        if os.path.exists(part) or os.path.exists(os.path.join(out, "timeseries.csv")):
+            fail("a time series before the production")
+        return "preparation"
+    with open(part, "rb") as f:
+        rows = f.read()
+    with open(os.path.join(ref, "timeseries.csv"), "rb") as f:
+        full = f.read()
+    if not rows.endswith(b"\n") or not full.startswith(rows):
+        fail("timeseries.csv.part is not the uninterrupted run's series up to the stop")
+    t_stop = float(re.search(r" at t = (\S+) s", err).group(1))
+    last = float(rows.splitlines()[-1].split(b",")[0])
+    if not t_stop - SAMPLE_INTERVAL - 1e-9 < last <= t_stop * (1 + 1e-5):
+        fail(f"stopped at t = {t_stop} s, but the last row synced is of t = {last} s")
+    return "production"
+
+
+def signalled_run(out, sig, frac, seconds):
+    """demix run, `sig` at `frac` of the run after its first checkpoint or, if
+    it ended before, again earlier. Returns its stderr."""
+    for _ in range(ATTEMPTS):
         shutil.rmtree(out, ignore_errors=True)
         p = start("run", SCENARIO, "--out", out, "--quiet", "--threads", "1")
         # Once the run has started (its first checkpoint exists), a signal.
@@ -166,23 +220,36 @@ def test_signal(sig, code):
         time.sleep(frac * seconds)
         p.send_signal(sig)
         _, err = p.communicate(timeout=600)
-        if p.returncode == 0:
-            print(f"trial {trial}: finished before the signal")
-            continue
-        if p.returncode != code:
-            fail(f"exit {p.returncode}, expected {code}: {err}")
+        if p.returncode != 0:
+            return p.returncode, err
+        print(f"finished before the signal at {frac:.3f} of the run: again, earlier")
+        frac /= 2
+    fail(f"{out}: the run ended before every signal")
+
+
+def test_signal(sig, code):
+    ref, seconds = reference()
+    rng = random.Random(sig)
+    fracs = (0.2, 0.5, rng.uniform(0.3, 0.9))
+    phases = []
+    for trial, frac in enumerate(fracs):
+        out = os.path.join(WORK, f"{signal.Signals(sig).name}{trial}")
+        returncode, err = signalled_run(out, sig, frac, seconds)
+        if returncode != code:
+            fail(f"exit {returncode}, expected {code}: {err}")
         if f"demix resume {out}" not in err or len(err.strip().splitlines()) > 3:
             fail(f"no short resume hint: {err}")
         if os.path.exists(os.path.join(out, "summary.json")):
             fail("an interrupted run wrote summary.json")
-        if not os.path.exists(os.path.join(out, "timeseries.csv.part")) and \
-                not os.path.exists(os.path.join(out, "timeseries.csv")):
-            pass  # stopped during the preparation: no series yet
+        phases.append(check_stopped(ref, out, err))
         r = demix("resume", out, "--threads", "2")
         if r.returncode != 0:
             fail(f"resume: exit {r.returncode}: {r.stderr}")
         same_as_reference(ref, out)
         print(f"trial {trial}: {err.strip()} -> {r.stdout.splitlines()[0]}: identical")
+    if len(phases) != len(fracs):
+        fail(f"{len(phases)} of {len(fracs)} trials interrupted")
+    print(f"{len(phases)} of {len(fracs)} trials interrupted (in the {', '.join(phases)})")
 
 
 def test_damaged():

@@ -1,11 +1,14 @@
 // Json: a small ordered JSON value for the files demix writes (summary.json).
 // Objects keep insertion order so that files read top to bottom as written.
 // Numbers are written with 17 significant digits (exact round trip);
-// non-finite numbers become null.
+// non-finite numbers become null. Json::parse reads such files back
+// (json_parse.cpp), for the records demix continues (study.json).
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <variant>
 #include <vector>
@@ -48,6 +51,17 @@ class Json {
   void push_back(Json value);
 
   std::string dump(int indent = 2) const;
+
+  /// Reads JSON text (RFC 8259). Throws InputError naming `name` and the line
+  /// of the first error.
+  static Json parse(std::string_view text, const std::string& name);
+
+  // Reading (json_parse.cpp): nothing when the value is of another type.
+  const Json* find(const std::string& key) const;  ///< an object's member
+  const Array* as_array() const;
+  const std::string* as_string() const;
+  std::optional<double> as_number() const;  ///< an integer or a double
+  std::optional<bool> as_bool() const;
 
  private:
   void dump_to(std::string& out, int indent, int level) const;

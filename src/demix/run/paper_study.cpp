@@ -2,55 +2,118 @@
 
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <sys/file.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <sstream>
 #include <thread>
 
 #include "demix/core/error.hpp"
 #include "demix/io/atomic_file.hpp"
+#include "demix/io/binary.hpp"
 #include "demix/io/json.hpp"
 #include "demix/io/progress.hpp"
 #include "demix/run/checkpoint.hpp"
+#include "demix/run/stop_signal.hpp"
+#include "demix/scenario/toml_reader.hpp"
 
 namespace demix {
 
 namespace {
 
 namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
 
+constexpr const char* kStudyFile = "study.json";
+constexpr const char* kReportFile = "report.html";
+/// While a session runs, study.json is rewritten this often (s), so that its
+/// wall time is current to within this even when the session is killed.
+constexpr double kRecordEvery = 2.0;
+
+double seconds_since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+std::string mu_label(double mu) {
+  return fmt::format("mu{:g}", mu);
+}
+
+std::string read_text(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::stringstream buf;
+  buf << in.rdbuf();
+  return buf.str();
+}
+
+/// The scenario's text as a fingerprint (hex FNV-1a 64), "" when unreadable.
+std::string scenario_fingerprint(const std::string& file) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) return "";
+  return fmt::format("{:016x}", fnv1a64(read_text(file)));
+}
+
+// --- the child processes: the runs and the figures ---
+
+/// A process of the study.
 struct Child {
-  double mu = 0;
+  std::string name;  ///< "mu0.2", ..., "figures"
   std::string dir, log;
+  double mu = 0.0;
   pid_t pid = -1;
-  int status = -1;
-  std::chrono::steady_clock::time_point start, end;
+  int status = -1;  ///< its exit code once it ended (128 + the signal that killed it)
+  Clock::time_point start, end;
+  double wall_before = 0.0;  ///< s of this run in the study's earlier sessions
+
+  bool running() const { return status < 0; }
+  double wall_seconds() const {
+    return wall_before +
+           std::chrono::duration<double>((running() ? Clock::now() : end) - start).count();
+  }
 };
 
-/// Starts `args` with stdout and stderr into `log` (appended to, or replaced).
-pid_t spawn(const std::vector<std::string>& args, const std::string& log, bool append = false) {
+/// Starts `args` with stdout and stderr into `log` (appended to, or replaced),
+/// after a line with the command.
+/// The child has its own process group, so that a Ctrl-C at the terminal
+/// reaches the study only, which passes it on once; and it is killed when the
+/// study dies, so that no run goes on writing into a study that is not there.
+pid_t spawn(const std::vector<std::string>& args, const std::string& log, bool append) {
+  std::string command = "$";  // the log's first line: what ran (each session adds one)
+  for (const auto& a : args)
+    command += " " + a;
+  command += "\n";
+  const pid_t study = ::getpid();
   const pid_t pid = ::fork();
-  if (pid < 0) throw RunError(fmt::format("cannot start a run: fork failed"));
-  if (pid == 0) {
-    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | (append ? O_APPEND : O_TRUNC), 0644);
-    if (fd >= 0) {
-      ::dup2(fd, STDOUT_FILENO);
-      ::dup2(fd, STDERR_FILENO);
-      ::close(fd);
-    }
-    std::vector<char*> argv;
-    for (const auto& a : args)
-      argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    ::execv(argv[0], argv.data());
-    std::perror("execv");
-    ::_exit(127);
+  if (pid < 0) throw RunError(fmt::format("cannot start {}: fork failed", args[0]));
+  if (pid > 0) return pid;
+  ::setpgid(0, 0);
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (::getppid() != study) ::_exit(127);  // the study died before prctl
+  const int in = ::open("/dev/null", O_RDONLY);
+  if (in >= 0) ::dup2(in, STDIN_FILENO), ::close(in);
+  const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | (append ? O_APPEND : O_TRUNC), 0644);
+  if (fd >= 0) {
+    ::dup2(fd, STDOUT_FILENO);
+    ::dup2(fd, STDERR_FILENO);
+    ::close(fd);
+    if (::write(STDOUT_FILENO, command.data(), command.size()) < 0) ::_exit(127);
   }
-  return pid;
+  std::vector<char*> argv;
+  for (const auto& a : args)
+    argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  ::execv(argv[0], argv.data());
+  std::perror("execv");
+  ::_exit(127);
 }
 
 /// Simulated time reached by a run, from the last row of its time series.
@@ -73,10 +136,6 @@ double progress_of(const std::string& dir) {
   return -1.0;  // still settling
 }
 
-std::string mu_label(double mu) {
-  return fmt::format("mu{:g}", mu);
-}
-
 /// Whether a run folder holds a run that can be continued or is complete.
 bool started(const std::string& dir) {
   std::error_code ec;
@@ -84,126 +143,462 @@ bool started(const std::string& dir) {
          fs::exists(fs::path(dir) / "summary.json", ec);
 }
 
-/// `demix run` of one friction case into dir.
-std::vector<std::string> run_args(const PaperStudyOptions& opt, const std::string& dir, double mu) {
-  std::vector<std::string> args = {
-      opt.executable, "run", opt.scenario, "--out", dir,
-      "--threads",    "1",   "--quiet",    "--set", fmt::format("material.friction={}", mu)};
-  if (opt.quick) {
-    args.insert(args.end(), {"--set", fmt::format("simulation.duration={}", kQuickDuration),
-                             "--set", fmt::format("output.snapshots=[{}]", kQuickDuration)});
+/// The --set of one friction case.
+std::vector<std::string> sets_of(const StudyOptions& o, double mu) {
+  std::vector<std::string> sets = {fmt::format("material.friction={}", mu)};
+  if (o.quick) {
+    sets.push_back(fmt::format("simulation.duration={}", kQuickDuration));
+    sets.push_back(fmt::format("output.snapshots=[{}]", kQuickDuration));
   }
-  for (const auto& o : opt.overrides)
-    args.insert(args.end(), {"--set", o});
-  // Resuming, a folder without a checkpoint holds nothing worth keeping.
-  if (opt.overwrite || opt.resume) args.push_back("--overwrite");
+  sets.insert(sets.end(), o.overrides.begin(), o.overrides.end());
+  return sets;
+}
+
+/// `demix run` of one friction case into dir. A folder that a study starts a
+/// run in holds nothing worth keeping (no checkpoint, no summary): replaced.
+std::vector<std::string> run_args(const std::string& exe, const StudyOptions& o,
+                                  const std::string& dir, double mu) {
+  std::vector<std::string> args = {exe,         "run", o.scenario, "--out",      dir,
+                                   "--threads", "1",   "--quiet",  "--overwrite"};
+  for (const auto& s : sets_of(o, mu))
+    args.insert(args.end(), {"--set", s});
   return args;
 }
 
 /// `demix resume` of the run in dir (a complete run: returns at once).
-std::vector<std::string> resume_args(const PaperStudyOptions& opt, const std::string& dir) {
-  return {opt.executable, "resume", dir, "--threads", "1", "--quiet"};
+std::vector<std::string> resume_args(const std::string& exe, const std::string& dir) {
+  return {exe, "resume", dir, "--threads", "1", "--quiet"};
+}
+
+// --- study.json: the record of the study's sessions ---
+
+/// What study.json says of the sessions before this one.
+struct Record {
+  bool has_options = false;  ///< false: made by an older demix, or damaged
+  StudyOptions options;
+  std::string scenario_fingerprint;
+  std::string status;  ///< running (or killed), stopped, failed, complete
+  int sessions = 0;
+  double wall_seconds = 0.0;
+  std::map<std::string, double> run_wall_seconds;  ///< by run ("mu0.2")
+};
+
+std::optional<StudyOptions> options_of(const Json& j) {
+  const Json* scenario = j.find("scenario");
+  const Json* quick = j.find("quick");
+  const Json* set = j.find("set");
+  if (!scenario || !scenario->as_string() || !quick || !quick->as_bool() || !set ||
+      !set->as_array())
+    return std::nullopt;
+  StudyOptions o;
+  o.scenario = *scenario->as_string();
+  o.quick = *quick->as_bool();
+  for (const Json& s : *set->as_array()) {
+    if (!s.as_string()) return std::nullopt;
+    o.overrides.push_back(*s.as_string());
+  }
+  return o;
+}
+
+Record read_record(const fs::path& file) {
+  Record r;
+  Json j;
+  try {
+    j = Json::parse(read_text(file), file.string());
+  } catch (const InputError&) {
+    return r;  // not ours to read: as if it recorded nothing
+  }
+  const auto text = [&](const Json* v) { return v && v->as_string() ? *v->as_string() : ""; };
+  const auto number = [&](const Json* v) { return v && v->as_number() ? *v->as_number() : 0.0; };
+  if (const Json* o = j.find("options"); o && options_of(*o)) {
+    r.has_options = true;
+    r.options = *options_of(*o);
+    r.scenario_fingerprint = text(o->find("scenario_fnv1a64"));
+  }
+  r.status = text(j.find("status"));
+  r.sessions = int(number(j.find("sessions")));
+  r.wall_seconds = number(j.find("wall_seconds"));
+  if (const Json* runs = j.find("runs"); runs && runs->as_array())
+    for (const Json& run : *runs->as_array())
+      if (const Json* mu = run.find("friction"); mu && mu->as_number())
+        r.run_wall_seconds[mu_label(*mu->as_number())] = number(run.find("wall_seconds"));
+  return r;
+}
+
+// --- what the folder holds, and what to do with it ---
+
+enum class Holds {
+  kNothing,     ///< no folder, or an empty one
+  kStudy,       ///< a study whose study.json records its options
+  kUnrecorded,  ///< a study without recorded options (an older demix's)
+  kOther,       ///< something else
+};
+
+Holds inspect(const PaperStudyOptions& opt, Record& record) {
+  const fs::path dir(opt.out_dir);
+  std::error_code ec;
+  if (!fs::exists(dir, ec) || fs::is_empty(dir, ec)) return Holds::kNothing;
+  if (fs::exists(dir / kStudyFile, ec)) {
+    record = read_record(dir / kStudyFile);
+    return record.has_options ? Holds::kStudy : Holds::kUnrecorded;
+  }
+  for (double mu : opt.frictions)
+    if (started((dir / mu_label(mu)).string())) return Holds::kUnrecorded;
+  return Holds::kOther;
+}
+
+bool same_file(const std::string& a, const std::string& b) {
+  std::error_code ec;
+  return a == b || fs::weakly_canonical(a, ec) == fs::weakly_canonical(b, ec);
+}
+
+std::string sets_text(const std::vector<std::string>& sets) {
+  if (sets.empty()) return "no --set";
+  std::string s;
+  for (const auto& o : sets)
+    s += fmt::format("{}--set {}", s.empty() ? "" : " ", o);
+  return s;
+}
+
+/// How `asked` differs from the study's options `had`, in command-line words;
+/// only the options `compare` selects.
+std::string differences(const StudyOptions& asked, const StudyOptions& had,
+                        const PaperStudyOptions::Given& compare) {
+  std::vector<std::string> d;
+  if (compare.scenario && !same_file(asked.scenario, had.scenario))
+    d.push_back(fmt::format("--scenario {} (the study's: {})", asked.scenario, had.scenario));
+  if (compare.quick && asked.quick != had.quick)
+    d.push_back(asked.quick ? "--quick (the study was started without it)"
+                            : "no --quick (the study was started with it)");
+  if (compare.overrides && asked.overrides != had.overrides)
+    d.push_back(
+        fmt::format("{} (the study's: {})", sets_text(asked.overrides), sets_text(had.overrides)));
+  std::string s;
+  for (const auto& x : d)
+    s += (s.empty() ? "" : "; ") + x;
+  return s;
+}
+
+/// The options to continue the folder's study with: with --resume, the
+/// recorded ones (the command line may repeat them, not contradict them);
+/// otherwise the command line's, which must be the study's.
+StudyOptions agreed_options(const PaperStudyOptions& opt, const Record& record) {
+  const std::string& dir = opt.out_dir;
+  if (opt.resume) {
+    const std::string d = differences(opt.study, record.options, opt.given);
+    if (!d.empty())
+      throw InputError(
+          fmt::format("{}: options that contradict the study's: {}. Leave them out to continue "
+                      "the study as it was started (demix paper --out {} --resume), or replace "
+                      "it with --overwrite",
+                      dir, d, dir));
+    return record.options;
+  }
+  const std::string d = differences(opt.study, record.options, {true, true, true});
+  if (!d.empty())
+    throw InputError(fmt::format(
+        "{} holds a study started with other options: {}. Continue it as it was started with "
+        "demix paper --out {} --resume, replace it with --overwrite, or choose another --out",
+        dir, d, dir));
+  return record.options;
+}
+
+struct Plan {
+  enum class What { kStart, kContinue, kNothing } what = What::kStart;
+  StudyOptions options;  ///< those of the study
+  Record before;         ///< of the earlier sessions (kContinue)
+};
+
+Plan plan_study(const PaperStudyOptions& opt) {
+  const std::string& dir = opt.out_dir;
+  Record record;
+  const Holds holds = inspect(opt, record);
+  if (opt.overwrite) return {Plan::What::kStart, opt.study, {}};
+  switch (holds) {
+    case Holds::kNothing:
+      if (opt.resume) throw InputError(fmt::format("{}: no study to resume (empty folder)", dir));
+      return {Plan::What::kStart, opt.study, {}};
+    case Holds::kOther:
+      throw InputError(fmt::format(
+          "{} is not empty and holds no study (no {}): choose another --out, or --overwrite to "
+          "write the study into it (its other files are kept)",
+          dir, kStudyFile));
+    case Holds::kUnrecorded:
+      if (!opt.resume)
+        throw InputError(fmt::format(
+            "{} holds a study whose options are not recorded (made by an older demix): continue "
+            "it with demix paper --out {} --resume and the options it was started with, or "
+            "replace it with --overwrite",
+            dir, dir));
+      return {Plan::What::kContinue, opt.study, record};
+    case Holds::kStudy:
+      break;
+  }
+  Plan plan{Plan::What::kContinue, agreed_options(opt, record), record};
+  if (!record.scenario_fingerprint.empty() &&
+      scenario_fingerprint(plan.options.scenario) != record.scenario_fingerprint)
+    throw InputError(fmt::format(
+        "{}: the scenario {} changed since the study was started, so that runs started again "
+        "would not match the others; restore it, or replace the study with --overwrite",
+        dir, plan.options.scenario));
+  std::error_code ec;
+  if (record.status == "complete" && fs::exists(fs::path(dir) / kReportFile, ec))
+    plan.what = Plan::What::kNothing;
+  return plan;
+}
+
+/// One `demix paper` at a time in a folder: an exclusive lock on the folder,
+/// held while this process lives.
+class FolderLock {
+ public:
+  explicit FolderLock(const PaperStudyOptions& opt) {
+    std::error_code ec;
+    if (opt.resume && !fs::is_directory(opt.out_dir, ec))
+      throw InputError(fmt::format("{}: no study to resume (no such folder)", opt.out_dir));
+    created_ = fs::create_directories(opt.out_dir, ec);
+    dir_ = opt.out_dir;
+    fd_ = ::open(opt.out_dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd_ < 0)
+      throw RunError(fmt::format("cannot open the folder {}: {}", opt.out_dir,
+                                 ec ? ec.message() : std::strerror(errno)));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0)
+      throw InputError(
+          fmt::format("{}: another demix paper is working in this folder", opt.out_dir));
+  }
+  /// A folder it created and nothing was written into (the study was
+  /// refused) goes again.
+  ~FolderLock() {
+    if (fd_ >= 0) ::close(fd_);
+    std::error_code ec;
+    if (created_ && fs::is_empty(dir_, ec)) fs::remove(dir_, ec);
+  }
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+ private:
+  std::string dir_;
+  bool created_ = false;
+  int fd_ = -1;
+};
+
+/// Bad --set or scenario: refused (exit 2) before anything starts.
+void check_scenario(const StudyOptions& o, const std::vector<double>& frictions) {
+  for (double mu : frictions)
+    (void)read_scenario_file(o.scenario, sets_of(o, mu));
+}
+
+// --- a session of the study ---
+
+class Session {
+ public:
+  Session(const PaperStudyOptions& opt, const Plan& plan);
+  void start_runs();
+  /// Waits for the children to end; returns the signal that stopped the study, or 0.
+  int wait(std::vector<Child>& children, bool show_runs);
+  int wait_for_runs() { return wait(runs_, true); }
+  bool runs_ok() const;
+  /// 0, or the exit code of a failure or a stop.
+  int draw_figures();
+  int stopped(int sig);
+  int failed(const std::string& what, const std::string& log);
+  void record(const char* status) const;
+  double seconds() const { return seconds_since(start_); }
+
+ private:
+  void reap(std::vector<Child>& children, bool stopping) const;
+  void show_progress() const;
+
+  const PaperStudyOptions& opt_;
+  const Plan& plan_;
+  const fs::path dir_;
+  const bool continuing_;
+  const bool show_;
+  const Clock::time_point start_ = Clock::now();
+  std::vector<Child> runs_;
+};
+
+Session::Session(const PaperStudyOptions& opt, const Plan& plan)
+    : opt_(opt),
+      plan_(plan),
+      dir_(opt.out_dir),
+      continuing_(plan.what == Plan::What::kContinue),
+      show_(!opt.quiet && Progress::stdout_is_terminal()) {
+  std::error_code ec;
+  fs::create_directories(dir_ / "logs", ec);
+  if (ec)
+    throw RunError(fmt::format("cannot create {}: {}", (dir_ / "logs").string(), ec.message()));
+  if (!continuing_)  // the report of an earlier study must not stand beside this one's runs
+    for (const char* f : {kReportFile, "claims.json"})
+      fs::remove(dir_ / f, ec);
+  for (double mu : opt.frictions) {
+    Child c;
+    c.name = mu_label(mu);
+    c.mu = mu;
+    c.dir = (dir_ / c.name).string();
+    c.log = (dir_ / "logs" / (c.name + ".log")).string();
+    if (const auto w = plan.before.run_wall_seconds.find(c.name);
+        continuing_ && w != plan.before.run_wall_seconds.end())
+      c.wall_before = w->second;
+    runs_.push_back(c);
+  }
+  record("running");
+}
+
+void Session::start_runs() {
+  for (Child& c : runs_) {
+    const auto args = continuing_ && started(c.dir)
+                          ? resume_args(opt_.executable, c.dir)
+                          : run_args(opt_.executable, plan_.options, c.dir, c.mu);
+    c.start = Clock::now();
+    c.pid = spawn(args, c.log, continuing_);
+  }
+  if (opt_.quiet) return;
+  const char* length = plan_.options.quick ? "quick: 10 s each" : "200 s each";
+  if (continuing_)
+    fmt::print("demix paper: continuing the study in {} (session {}): {} runs ({}), logs in {}\n",
+               dir_.string(), plan_.before.sessions + 1, runs_.size(), length,
+               (dir_ / "logs").string());
+  else
+    fmt::print("demix paper: {} runs side by side ({}), logs in {}\n", runs_.size(), length,
+               (dir_ / "logs").string());
+  std::fflush(stdout);
+}
+
+void Session::reap(std::vector<Child>& children, bool stopping) const {
+  for (Child& c : children) {
+    int st = 0;
+    if (!c.running() || ::waitpid(c.pid, &st, WNOHANG) != c.pid) continue;
+    c.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+    c.end = Clock::now();
+    if (!opt_.quiet && c.status != 0 && !stopping)
+      fmt::print(stderr, "\n{} failed (exit {}); see {}\n", c.name, c.status, c.log);
+  }
+}
+
+void Session::show_progress() const {
+  std::string line = "\r";
+  for (const Child& c : runs_) {
+    const double t = progress_of(c.dir);
+    line += !c.running() ? fmt::format("{}: done  ", c.name)
+            : t < 0      ? fmt::format("{}: settling  ", c.name)
+                         : fmt::format("{}: t = {:.1f} s  ", c.name, t);
+  }
+  fmt::print("{}[{}]   ", line, Progress::format_duration(seconds()));
+  std::fflush(stdout);
+}
+
+/// The children run on their own; this draws the progress line, keeps
+/// study.json current and passes a SIGINT or SIGTERM on to them, once: runs
+/// then stop at a checkpoint (exit 130 / 143).
+int Session::wait(std::vector<Child>& children, bool show_runs) {
+  int sig = 0;
+  auto recorded = Clock::now();
+  const auto any_running = [&] {
+    return std::any_of(children.begin(), children.end(),
+                       [](const Child& c) { return c.running(); });
+  };
+  while (true) {
+    reap(children, sig != 0);
+    if (!sig && (sig = stop_signal()) != 0) {
+      for (const Child& c : children)
+        if (c.running()) ::kill(c.pid, sig);
+      if (!opt_.quiet)
+        fmt::print("\nstopping ({}): the runs write their checkpoints\n", stop_signal_name(sig));
+    }
+    if (show_ && show_runs && !sig) show_progress();
+    if (!any_running()) break;
+    if (seconds_since(recorded) >= kRecordEvery) record("running"), recorded = Clock::now();
+    std::this_thread::sleep_for(std::chrono::milliseconds(250));
+  }
+  if (show_ && show_runs) fmt::print("\n");
+  return sig;
+}
+
+bool Session::runs_ok() const {
+  return std::all_of(runs_.begin(), runs_.end(), [](const Child& c) { return c.status == 0; });
+}
+
+int Session::stopped(int sig) {
+  record("stopped");
+  fmt::print(stderr,
+             "demix paper stopped by {}; every run keeps its latest checkpoint. Continue the "
+             "study with: demix paper --out {} --resume\n",
+             stop_signal_name(sig), dir_.string());
+  return stop_exit_code(sig);
+}
+
+int Session::failed(const std::string& what, const std::string& log) {
+  record("failed");
+  fmt::print(stderr,
+             "{} failed; see {}. To continue from the runs' latest checkpoints: "
+             "demix paper --out {} --resume\n",
+             what, log, dir_.string());
+  return kExitFailure;
+}
+
+int Session::draw_figures() {
+  if (const int sig = stop_signal()) return stopped(sig);
+  std::vector<Child> figures(1);
+  Child& f = figures[0];
+  f.name = "figures";
+  f.log = (dir_ / "logs" / "figures.log").string();
+  std::vector<std::string> args = {"/usr/bin/python3", opt_.figures_script, dir_.string()};
+  if (plan_.options.quick) args.push_back("--quick");
+  f.start = Clock::now();
+  f.pid = spawn(args, f.log, false);
+  if (const int sig = wait(figures, false)) return stopped(sig);
+  if (f.status != 0) return failed("drawing the figures", f.log);
+  return 0;
+}
+
+void Session::record(const char* status) const {
+  Json j = Json::object();
+  j["demix_version"] = DEMIX_VERSION;
+  j["status"] = status;
+  Json o = Json::object();
+  o["scenario"] = plan_.options.scenario;
+  o["scenario_fnv1a64"] = scenario_fingerprint(plan_.options.scenario);
+  o["quick"] = plan_.options.quick;
+  o["set"] = Json::array();
+  for (const auto& s : plan_.options.overrides)
+    o["set"].push_back(s);
+  j["options"] = o;
+  j["sessions"] = (continuing_ ? plan_.before.sessions : 0) + 1;
+  Json runs = Json::array();
+  for (const Child& c : runs_) {
+    Json r = Json::object();
+    r["friction"] = c.mu;
+    r["dir"] = c.dir;
+    r["exit_code"] = c.pid < 0 || c.running() ? Json() : Json(c.status);
+    r["wall_seconds"] = c.pid < 0 ? c.wall_before : c.wall_seconds();
+    runs.push_back(r);
+  }
+  j["runs"] = runs;
+  j["wall_seconds"] = (continuing_ ? plan_.before.wall_seconds : 0.0) + seconds();
+  write_file_atomically((dir_ / kStudyFile).string(), j.dump());
 }
 
 }  // namespace
 
 int run_paper_study(const PaperStudyOptions& opt) {
-  std::error_code ec;
-  fs::create_directories(fs::path(opt.out_dir) / "logs", ec);
-  if (ec) throw RunError(fmt::format("cannot create {}: {}", opt.out_dir, ec.message()));
-  const bool show = !opt.quiet && Progress::stdout_is_terminal();
-  std::vector<Child> runs;
-  for (double mu : opt.frictions) {
-    Child c;
-    c.mu = mu;
-    c.dir = (fs::path(opt.out_dir) / mu_label(mu)).string();
-    c.log = (fs::path(opt.out_dir) / "logs" / (mu_label(mu) + ".log")).string();
-    std::vector<std::string> args =
-        opt.resume && started(c.dir) ? resume_args(opt, c.dir) : run_args(opt, c.dir, mu);
-    c.start = std::chrono::steady_clock::now();
-    c.pid = spawn(args, c.log, opt.resume);
-    runs.push_back(c);
+  const FolderLock lock(opt);  // one study at a time in a folder
+  const Plan plan = plan_study(opt);
+  if (plan.what == Plan::What::kNothing) {
+    fmt::print("{}: the study is complete; report: {}\n", opt.out_dir,
+               (fs::path(opt.out_dir) / kReportFile).string());
+    return kExitOk;
   }
-  if (!opt.quiet)
-    fmt::print("demix paper: {} runs side by side ({}), logs in {}/logs\n", runs.size(),
-               opt.quick ? "quick: 10 s each" : "200 s each", opt.out_dir);
-
-  const auto t0 = std::chrono::steady_clock::now();
-  std::size_t running = runs.size();
-  while (running > 0) {
-    for (Child& c : runs) {
-      if (c.status >= 0) continue;
-      int st = 0;
-      if (::waitpid(c.pid, &st, WNOHANG) == c.pid) {
-        c.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-        c.end = std::chrono::steady_clock::now();
-        --running;
-        if (!opt.quiet && c.status != 0)
-          fmt::print(stderr, "\nrun {} failed (exit {}); see {}\n", mu_label(c.mu), c.status,
-                     c.log);
-      }
-    }
-    if (show) {
-      std::string line = "\r";
-      for (const Child& c : runs) {
-        const double t = progress_of(c.dir);
-        line += c.status >= 0 ? fmt::format("{}: done  ", mu_label(c.mu))
-                : t < 0       ? fmt::format("{}: settling  ", mu_label(c.mu))
-                              : fmt::format("{}: t = {:.1f} s  ", mu_label(c.mu), t);
-      }
-      const double wall =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      fmt::print("{}[{}]   ", line, Progress::format_duration(wall));
-      std::fflush(stdout);
-    }
-    if (running > 0) std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  }
-  if (show) fmt::print("\n");
-
-  Json study = Json::object();
-  study["scenario"] = opt.scenario;
-  study["quick"] = opt.quick;
-  study["resumed"] = opt.resume;  // then wall_seconds counts this part only
-  Json jr = Json::array();
-  bool ok = true;
-  for (const Child& c : runs) {
-    Json r = Json::object();
-    r["friction"] = c.mu;
-    r["dir"] = c.dir;
-    r["exit_code"] = c.status;
-    r["wall_seconds"] = std::chrono::duration<double>(c.end - c.start).count();
-    jr.push_back(r);
-    ok = ok && c.status == 0;
-  }
-  study["runs"] = jr;
-  study["wall_seconds"] =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  write_file_atomically((fs::path(opt.out_dir) / "study.json").string(), study.dump());
-  if (!ok) {
-    if (!opt.quiet)
-      fmt::print(stderr,
-                 "runs stopped or failed; to continue from their latest checkpoints: "
-                 "demix paper --out {} --resume (with the same options)\n",
-                 opt.out_dir);
-    return kExitFailure;
-  }
-
-  // Figures and report.
-  std::vector<std::string> fig = {"/usr/bin/python3", opt.figures_script, opt.out_dir};
-  if (opt.quick) fig.push_back("--quick");
-  const std::string fig_log = (fs::path(opt.out_dir) / "logs" / "figures.log").string();
-  const pid_t pid = spawn(fig, fig_log);
-  int st = 0;
-  ::waitpid(pid, &st, 0);
-  if (!WIFEXITED(st) || WEXITSTATUS(st) != 0) {
-    fmt::print(stderr, "drawing the figures failed; see {}\n", fig_log);
-    return kExitFailure;
-  }
+  check_scenario(plan.options, opt.frictions);
+  const StopSignalScope signals;  // a SIGINT or SIGTERM stops the runs at a checkpoint
+  Session session(opt, plan);
+  session.start_runs();
+  if (const int sig = session.wait_for_runs()) return session.stopped(sig);
+  if (!session.runs_ok()) return session.failed("a run", (fs::path(opt.out_dir) / "logs").string());
+  if (const int code = session.draw_figures()) return code;
+  session.record("complete");
   if (!opt.quiet)
     fmt::print("done in {}: report {}/report.html, figures in {}/figures\n",
-               Progress::format_duration(
-                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()),
-               opt.out_dir, opt.out_dir);
+               Progress::format_duration(session.seconds()), opt.out_dir, opt.out_dir);
   return kExitOk;
 }
 
