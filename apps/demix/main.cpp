@@ -86,6 +86,78 @@ int resume(const std::string& dir, const RunOptions& opt) {
   return kExitOk;
 }
 
+/// `demix run`, filling file, sets and opt.
+CLI::App* add_run(CLI::App& app, std::string& file, std::vector<std::string>& sets,
+                  RunOptions& opt) {
+  CLI::App* cmd = app.add_subcommand("run", "Run a scenario");
+  cmd->add_option("scenario", file, "Scenario file (TOML)")->required();
+  cmd->add_option("--out", opt.out_dir, "Output folder (default: the scenario's output.dir)");
+  cmd->add_option("--set", sets, "Override a scenario key: section.key=value (repeatable)");
+  cmd->add_option("--threads", opt.threads, "OpenMP threads (default: all cores)")
+      ->check(CLI::Range(1, 1024));
+  cmd->add_flag("--quiet", opt.quiet, "No progress display");
+  cmd->add_flag("--overwrite", opt.overwrite,
+                "Replace the outputs of an earlier run in the folder");
+  return cmd;
+}
+
+CLI::App* add_resume(CLI::App& app, std::string& dir, RunOptions& opt) {
+  CLI::App* cmd = app.add_subcommand(
+      "resume", "Continue a stopped or killed run from its latest checkpoint, to the same end");
+  cmd->add_option("dir", dir, "The run's output folder")->required();
+  cmd->add_option("--threads", opt.threads, "OpenMP threads (default: all cores)")
+      ->check(CLI::Range(1, 1024));
+  cmd->add_flag("--quiet", opt.quiet, "No progress display");
+  return cmd;
+}
+
+/// `demix paper`; once parsed, paper.given says which study options were given.
+CLI::App* add_paper(CLI::App& app, PaperStudyOptions& paper) {
+  paper.study.scenario = DEMIX_SOURCE_DIR "/scenarios/paper.toml";
+  paper.figures_script = DEMIX_SOURCE_DIR "/tools/paper_figures.py";
+  CLI::App* cmd = app.add_subcommand(
+      "paper",
+      "Run the paper's study (mu = 0.2, 0.5, 0.8), draw its figures and report; continue the "
+      "folder's study if it holds one, do nothing if it is complete");
+  cmd->add_option("--out", paper.out_dir, "Output folder")->capture_default_str();
+  CLI::Option* scenario =
+      cmd->add_option("--scenario", paper.study.scenario, "The study's scenario")
+          ->capture_default_str();
+  CLI::Option* quick = cmd->add_flag("--quick", paper.study.quick,
+                                     "A short study for a first look (10 s of stirring per run)");
+  CLI::Option* sets = cmd->add_option("--set", paper.study.overrides,
+                                      "Override a scenario key in every run (repeatable)");
+  cmd->add_flag("--quiet", paper.quiet, "No progress display");
+  CLI::Option* overwrite = cmd->add_flag("--overwrite", paper.overwrite,
+                                         "Replace whatever the folder holds with a new study");
+  cmd->add_flag("--resume", paper.resume,
+                "Continue the folder's study with the options it was started with (recorded in "
+                "study.json)")
+      ->excludes(overwrite);
+  cmd->callback([&paper, scenario, quick, sets] {
+    paper.given = {scenario->count() > 0, quick->count() > 0, sets->count() > 0};
+  });
+  return cmd;
+}
+
+/// Runs a command, its errors turned into messages and exit codes.
+template <class Command>
+int guarded(Command&& command) {
+  try {
+    return command();
+  } catch (const InputError& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return kExitBadInput;
+  } catch (const RunError& e) {
+    // 128 + a signal: a polite stop (SIGINT, SIGTERM), not an error.
+    fmt::print(stderr, "{}: {}\n", e.exit_code() > 128 ? "stopped" : "error", e.what());
+    return e.exit_code();
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return kExitFailure;
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -96,16 +168,7 @@ int main(int argc, char** argv) {
   std::string file;
   std::vector<std::string> sets;
   RunOptions opt;
-
-  CLI::App* run_cmd = app.add_subcommand("run", "Run a scenario");
-  run_cmd->add_option("scenario", file, "Scenario file (TOML)")->required();
-  run_cmd->add_option("--out", opt.out_dir, "Output folder (default: the scenario's output.dir)");
-  run_cmd->add_option("--set", sets, "Override a scenario key: section.key=value (repeatable)");
-  run_cmd->add_option("--threads", opt.threads, "OpenMP threads (default: all cores)")
-      ->check(CLI::Range(1, 1024));
-  run_cmd->add_flag("--quiet", opt.quiet, "No progress display");
-  run_cmd->add_flag("--overwrite", opt.overwrite,
-                    "Replace the outputs of an earlier run in the folder");
+  CLI::App* run_cmd = add_run(app, file, sets, opt);
 
   CLI::App* validate_cmd =
       app.add_subcommand("validate", "Check a scenario and print what it resolves to");
@@ -114,36 +177,9 @@ int main(int argc, char** argv) {
                            "Override a scenario key: section.key=value (repeatable)");
 
   std::string resume_dir;
-  CLI::App* resume_cmd = app.add_subcommand(
-      "resume", "Continue a stopped or killed run from its latest checkpoint, to the same end");
-  resume_cmd->add_option("dir", resume_dir, "The run's output folder")->required();
-  resume_cmd->add_option("--threads", opt.threads, "OpenMP threads (default: all cores)")
-      ->check(CLI::Range(1, 1024));
-  resume_cmd->add_flag("--quiet", opt.quiet, "No progress display");
-
+  CLI::App* resume_cmd = add_resume(app, resume_dir, opt);
   PaperStudyOptions paper;
-  paper.study.scenario = DEMIX_SOURCE_DIR "/scenarios/paper.toml";
-  paper.figures_script = DEMIX_SOURCE_DIR "/tools/paper_figures.py";
-  CLI::App* paper_cmd = app.add_subcommand(
-      "paper",
-      "Run the paper's study (mu = 0.2, 0.5, 0.8), draw its figures and report; continue the "
-      "folder's study if it holds one, do nothing if it is complete");
-  paper_cmd->add_option("--out", paper.out_dir, "Output folder")->capture_default_str();
-  CLI::Option* paper_scenario =
-      paper_cmd->add_option("--scenario", paper.study.scenario, "The study's scenario")
-          ->capture_default_str();
-  CLI::Option* paper_quick = paper_cmd->add_flag(
-      "--quick", paper.study.quick, "A short study for a first look (10 s of stirring per run)");
-  CLI::Option* paper_sets = paper_cmd->add_option(
-      "--set", paper.study.overrides, "Override a scenario key in every run (repeatable)");
-  paper_cmd->add_flag("--quiet", paper.quiet, "No progress display");
-  CLI::Option* paper_overwrite = paper_cmd->add_flag(
-      "--overwrite", paper.overwrite, "Replace whatever the folder holds with a new study");
-  paper_cmd
-      ->add_flag("--resume", paper.resume,
-                 "Continue the folder's study with the options it was started with "
-                 "(recorded in study.json)")
-      ->excludes(paper_overwrite);
+  CLI::App* paper_cmd = add_paper(app, paper);
 
   try {
     app.parse(argc, argv);
@@ -156,26 +192,14 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   }
 
-  try {
+  return guarded([&] {
     if (*run_cmd) return run(file, sets, opt);
     if (*validate_cmd) return validate(file, sets);
     if (*resume_cmd) return resume(resume_dir, opt);
     if (*paper_cmd) {
-      paper.given = {paper_scenario->count() > 0, paper_quick->count() > 0,
-                     paper_sets->count() > 0};
       paper.executable = fs_self();
       return run_paper_study(paper);
     }
-  } catch (const InputError& e) {
-    fmt::print(stderr, "error: {}\n", e.what());
-    return kExitBadInput;
-  } catch (const RunError& e) {
-    // 128 + a signal: a polite stop (SIGINT, SIGTERM), not an error.
-    fmt::print(stderr, "{}: {}\n", e.exit_code() > 128 ? "stopped" : "error", e.what());
-    return e.exit_code();
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "error: {}\n", e.what());
-    return kExitFailure;
-  }
-  return kExitFailure;
+    return int(kExitFailure);
+  });
 }

@@ -276,7 +276,10 @@ void write_checkpoint(const std::string& path, const ScenarioSource& source, con
   write_file_atomically(path, encode_checkpoint(source, derived, progress, sim, analysis, vtk));
 }
 
-Checkpoint decode_checkpoint(std::string_view bytes, const std::string& name) {
+namespace {
+
+/// The payload of a checkpoint file, its header checked.
+std::string_view checked_payload(std::string_view bytes, const std::string& name) {
   if (bytes.size() < kHeaderSize || std::memcmp(bytes.data(), kMagic, 8) != 0)
     throw InputError(fmt::format("{}: not a demix checkpoint", name));
   ByteReader header(bytes.substr(8, kHeaderSize - 8));
@@ -297,6 +300,33 @@ Checkpoint decode_checkpoint(std::string_view bytes, const std::string& name) {
                                  size));
   if (fnv1a64(payload) != hash)
     throw InputError(fmt::format("{}: the checkpoint is corrupt (checksum mismatch)", name));
+  return payload;
+}
+
+void decode_meta(ByteReader& s, Checkpoint& c) {
+  c.demix_version = s.get_string();
+  c.source.name = s.get_string();
+  c.source.base_dir = s.get_string();
+  c.source.text = s.get_string();
+  c.source.overrides = s.get_strings();
+  c.derived_fingerprint = s.get<std::uint64_t>();
+}
+
+void decode_vtk(ByteReader& s, Checkpoint& c, const std::string& name) {
+  const auto count = s.get<std::uint64_t>();
+  if (count > s.remaining() / 24) damaged(name, "too many ParaView moments");
+  for (std::uint64_t k = 0; k < count; ++k) {
+    VtkMoment& m = c.vtk_moments.emplace_back();
+    m.time = s.get<double>();
+    m.particles_file = s.get_string();
+    m.bodies_file = s.get_string();
+  }
+}
+
+}  // namespace
+
+Checkpoint decode_checkpoint(std::string_view bytes, const std::string& name) {
+  const std::string_view payload = checked_payload(bytes, name);
 
   Checkpoint c;
   bool meta = false, run = false, simulation = false;
@@ -306,12 +336,7 @@ Checkpoint decode_checkpoint(std::string_view bytes, const std::string& name) {
       const std::string tag = r.get_string();
       ByteReader s(r.get_view());
       if (tag == "meta") {
-        c.demix_version = s.get_string();
-        c.source.name = s.get_string();
-        c.source.base_dir = s.get_string();
-        c.source.text = s.get_string();
-        c.source.overrides = s.get_strings();
-        c.derived_fingerprint = s.get<std::uint64_t>();
+        decode_meta(s, c);
         meta = true;
       } else if (tag == "run") {
         Load load{s};
@@ -325,14 +350,7 @@ Checkpoint decode_checkpoint(std::string_view bytes, const std::string& name) {
         Load load{s};
         describe_analysis(load, c.analysis.emplace());
       } else if (tag == "vtk") {
-        const auto count = s.get<std::uint64_t>();
-        if (count > s.remaining() / 24) damaged(name, "too many ParaView moments");
-        for (std::uint64_t k = 0; k < count; ++k) {
-          VtkMoment& m = c.vtk_moments.emplace_back();
-          m.time = s.get<double>();
-          m.particles_file = s.get_string();
-          m.bodies_file = s.get_string();
-        }
+        decode_vtk(s, c, name);
       } else {
         damaged(name, fmt::format("unknown section \"{}\"", tag));
       }
