@@ -353,6 +353,8 @@ class FolderLock {
  public:
   explicit FolderLock(const PaperStudyOptions& opt) {
     std::error_code ec;
+    if (fs::exists(opt.out_dir, ec) && !fs::is_directory(opt.out_dir, ec))
+      throw InputError(fmt::format("{} exists and is not a folder", opt.out_dir));
     if (opt.resume && !fs::is_directory(opt.out_dir, ec))
       throw InputError(fmt::format("{}: no study to resume (no such folder)", opt.out_dir));
     created_ = fs::create_directories(opt.out_dir, ec);
@@ -503,7 +505,8 @@ int Session::wait(std::vector<Child>& children, bool show_runs) {
       for (const Child& c : children)
         if (c.running()) ::kill(c.pid, sig);
       if (!opt_.quiet)
-        fmt::print("\nstopping ({}): the runs write their checkpoints\n", stop_signal_name(sig));
+        fmt::print("\nstopping ({}){}\n", stop_signal_name(sig),
+                   show_runs ? ": the runs write their checkpoints" : "");
     }
     if (show_ && show_runs && !sig) show_progress();
     if (!any_running()) break;
