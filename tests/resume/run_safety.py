@@ -124,13 +124,16 @@ ATTEMPTS = 6
 
 
 def killed_run(out, first, log):
-    """The run of a kill trial, killed at `first` s or, if it ended before,
-    again earlier (at 0.8 of how long it ran)."""
+    """The run of a kill trial, killed at `first` s or, if it ended before
+    (or was killed once its summary.json was written), again earlier, at 0.8
+    of how long it ran."""
     for _ in range(ATTEMPTS):
         shutil.rmtree(out, ignore_errors=True)
         t0 = time.time()
         if not run_killed(out, first, log):
-            return
+            if not os.path.exists(os.path.join(out, "summary.json")):
+                return
+            log[-1] += " (after its summary.json: not interrupted)"
         first = 0.8 * min(first, time.time() - t0)
         log.append("again, earlier")
     fail(f"{out}: the run ended before every kill ({'; '.join(log)})")
@@ -170,7 +173,7 @@ def test_kill():
             resumes += 1
         same_as_reference(ref, out)
         interrupted += 1
-        kills += sum("killed" in entry for entry in log)
+        kills += sum(" killed after " in e and "not interrupted" not in e for e in log)
         print(f"trial {trial}: " + "; ".join(log) + ": identical")
     if interrupted != len(firsts) or kills < len(firsts):
         fail(f"{interrupted} of {len(firsts)} trials interrupted, {kills} kills")
