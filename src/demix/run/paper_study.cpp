@@ -2,29 +2,23 @@
 
 #include <fcntl.h>
 #include <fmt/format.h>
-#include <sys/file.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <map>
-#include <sstream>
 #include <thread>
 
 #include "demix/core/error.hpp"
 #include "demix/io/atomic_file.hpp"
-#include "demix/io/binary.hpp"
 #include "demix/io/json.hpp"
 #include "demix/io/progress.hpp"
-#include "demix/run/checkpoint.hpp"
 #include "demix/run/stop_signal.hpp"
+#include "demix/run/study_folder.hpp"
 #include "demix/scenario/toml_reader.hpp"
 
 namespace demix {
@@ -34,32 +28,12 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-constexpr const char* kStudyFile = "study.json";
-constexpr const char* kReportFile = "report.html";
 /// While a session runs, study.json is rewritten this often (s), so that its
 /// wall time is current to within this even when the session is killed.
 constexpr double kRecordEvery = 2.0;
 
 double seconds_since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
-}
-
-std::string mu_label(double mu) {
-  return fmt::format("mu{:g}", mu);
-}
-
-std::string read_text(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::stringstream buf;
-  buf << in.rdbuf();
-  return buf.str();
-}
-
-/// The scenario's text as a fingerprint (hex FNV-1a 64), "" when unreadable.
-std::string scenario_fingerprint(const std::string& file) {
-  std::error_code ec;
-  if (!fs::is_regular_file(file, ec)) return "";
-  return fmt::format("{:016x}", fnv1a64(read_text(file)));
 }
 
 // --- the child processes: the runs and the figures ---
@@ -136,13 +110,6 @@ double progress_of(const std::string& dir) {
   return -1.0;  // still settling
 }
 
-/// Whether a run folder holds a run that can be continued or is complete.
-bool started(const std::string& dir) {
-  std::error_code ec;
-  return fs::exists(fs::path(dir) / kCheckpointFile, ec) ||
-         fs::exists(fs::path(dir) / "summary.json", ec);
-}
-
 /// The --set of one friction case.
 std::vector<std::string> sets_of(const StudyOptions& o, double mu) {
   std::vector<std::string> sets = {fmt::format("material.friction={}", mu)};
@@ -170,219 +137,6 @@ std::vector<std::string> resume_args(const std::string& exe, const std::string& 
   return {exe, "resume", dir, "--threads", "1", "--quiet"};
 }
 
-// --- study.json: the record of the study's sessions ---
-
-/// What study.json says of the sessions before this one.
-struct Record {
-  bool has_options = false;  ///< false: made by an older demix, or damaged
-  StudyOptions options;
-  std::string scenario_fingerprint;
-  std::string status;  ///< running (or killed), stopped, failed, complete
-  int sessions = 0;
-  double wall_seconds = 0.0;
-  std::map<std::string, double> run_wall_seconds;  ///< by run ("mu0.2")
-};
-
-std::optional<StudyOptions> options_of(const Json& j) {
-  const Json* scenario = j.find("scenario");
-  const Json* quick = j.find("quick");
-  const Json* set = j.find("set");
-  if (!scenario || !scenario->as_string() || !quick || !quick->as_bool() || !set ||
-      !set->as_array())
-    return std::nullopt;
-  StudyOptions o;
-  o.scenario = *scenario->as_string();
-  o.quick = *quick->as_bool();
-  for (const Json& s : *set->as_array()) {
-    if (!s.as_string()) return std::nullopt;
-    o.overrides.push_back(*s.as_string());
-  }
-  return o;
-}
-
-Record read_record(const fs::path& file) {
-  Record r;
-  Json j;
-  try {
-    j = Json::parse(read_text(file), file.string());
-  } catch (const InputError&) {
-    return r;  // not ours to read: as if it recorded nothing
-  }
-  const auto text = [&](const Json* v) { return v && v->as_string() ? *v->as_string() : ""; };
-  const auto number = [&](const Json* v) { return v && v->as_number() ? *v->as_number() : 0.0; };
-  if (const Json* o = j.find("options"); o && options_of(*o)) {
-    r.has_options = true;
-    r.options = *options_of(*o);
-    r.scenario_fingerprint = text(o->find("scenario_fnv1a64"));
-  }
-  r.status = text(j.find("status"));
-  r.sessions = int(number(j.find("sessions")));
-  r.wall_seconds = number(j.find("wall_seconds"));
-  if (const Json* runs = j.find("runs"); runs && runs->as_array())
-    for (const Json& run : *runs->as_array())
-      if (const Json* mu = run.find("friction"); mu && mu->as_number())
-        r.run_wall_seconds[mu_label(*mu->as_number())] = number(run.find("wall_seconds"));
-  return r;
-}
-
-// --- what the folder holds, and what to do with it ---
-
-enum class Holds {
-  kNothing,     ///< no folder, or an empty one
-  kStudy,       ///< a study whose study.json records its options
-  kUnrecorded,  ///< a study without recorded options (an older demix's)
-  kOther,       ///< something else
-};
-
-Holds inspect(const PaperStudyOptions& opt, Record& record) {
-  const fs::path dir(opt.out_dir);
-  std::error_code ec;
-  if (!fs::exists(dir, ec) || fs::is_empty(dir, ec)) return Holds::kNothing;
-  if (fs::exists(dir / kStudyFile, ec)) {
-    record = read_record(dir / kStudyFile);
-    return record.has_options ? Holds::kStudy : Holds::kUnrecorded;
-  }
-  for (double mu : opt.frictions)
-    if (started((dir / mu_label(mu)).string())) return Holds::kUnrecorded;
-  return Holds::kOther;
-}
-
-bool same_file(const std::string& a, const std::string& b) {
-  std::error_code ec;
-  return a == b || fs::weakly_canonical(a, ec) == fs::weakly_canonical(b, ec);
-}
-
-std::string sets_text(const std::vector<std::string>& sets) {
-  if (sets.empty()) return "no --set";
-  std::string s;
-  for (const auto& o : sets)
-    s += fmt::format("{}--set {}", s.empty() ? "" : " ", o);
-  return s;
-}
-
-/// How `asked` differs from the study's options `had`, in command-line words;
-/// only the options `compare` selects.
-std::string differences(const StudyOptions& asked, const StudyOptions& had,
-                        const PaperStudyOptions::Given& compare) {
-  std::vector<std::string> d;
-  if (compare.scenario && !same_file(asked.scenario, had.scenario))
-    d.push_back(fmt::format("--scenario {} (the study's: {})", asked.scenario, had.scenario));
-  if (compare.quick && asked.quick != had.quick)
-    d.push_back(asked.quick ? "--quick (the study was started without it)"
-                            : "no --quick (the study was started with it)");
-  if (compare.overrides && asked.overrides != had.overrides)
-    d.push_back(
-        fmt::format("{} (the study's: {})", sets_text(asked.overrides), sets_text(had.overrides)));
-  std::string s;
-  for (const auto& x : d)
-    s += (s.empty() ? "" : "; ") + x;
-  return s;
-}
-
-/// The options to continue the folder's study with: with --resume, the
-/// recorded ones (the command line may repeat them, not contradict them);
-/// otherwise the command line's, which must be the study's.
-StudyOptions agreed_options(const PaperStudyOptions& opt, const Record& record) {
-  const std::string& dir = opt.out_dir;
-  if (opt.resume) {
-    const std::string d = differences(opt.study, record.options, opt.given);
-    if (!d.empty())
-      throw InputError(
-          fmt::format("{}: options that contradict the study's: {}. Leave them out to continue "
-                      "the study as it was started (demix paper --out {} --resume), or replace "
-                      "it with --overwrite",
-                      dir, d, dir));
-    return record.options;
-  }
-  const std::string d = differences(opt.study, record.options, {true, true, true});
-  if (!d.empty())
-    throw InputError(fmt::format(
-        "{} holds a study started with other options: {}. Continue it as it was started with "
-        "demix paper --out {} --resume, replace it with --overwrite, or choose another --out",
-        dir, d, dir));
-  return record.options;
-}
-
-struct Plan {
-  enum class What { kStart, kContinue, kNothing } what = What::kStart;
-  StudyOptions options;  ///< those of the study
-  Record before;         ///< of the earlier sessions (kContinue)
-};
-
-Plan plan_study(const PaperStudyOptions& opt) {
-  const std::string& dir = opt.out_dir;
-  Record record;
-  const Holds holds = inspect(opt, record);
-  if (opt.overwrite) return {Plan::What::kStart, opt.study, {}};
-  switch (holds) {
-    case Holds::kNothing:
-      if (opt.resume) throw InputError(fmt::format("{}: no study to resume (empty folder)", dir));
-      return {Plan::What::kStart, opt.study, {}};
-    case Holds::kOther:
-      throw InputError(fmt::format(
-          "{} is not empty and holds no study (no {}): choose another --out, or --overwrite to "
-          "write the study into it (its other files are kept)",
-          dir, kStudyFile));
-    case Holds::kUnrecorded:
-      if (!opt.resume)
-        throw InputError(fmt::format(
-            "{} holds a study whose options are not recorded (made by an older demix): continue "
-            "it with demix paper --out {} --resume and the options it was started with, or "
-            "replace it with --overwrite",
-            dir, dir));
-      return {Plan::What::kContinue, opt.study, record};
-    case Holds::kStudy:
-      break;
-  }
-  Plan plan{Plan::What::kContinue, agreed_options(opt, record), record};
-  if (!record.scenario_fingerprint.empty() &&
-      scenario_fingerprint(plan.options.scenario) != record.scenario_fingerprint)
-    throw InputError(fmt::format(
-        "{}: the scenario {} changed since the study was started, so that runs started again "
-        "would not match the others; restore it, or replace the study with --overwrite",
-        dir, plan.options.scenario));
-  std::error_code ec;
-  if (record.status == "complete" && fs::exists(fs::path(dir) / kReportFile, ec))
-    plan.what = Plan::What::kNothing;
-  return plan;
-}
-
-/// One `demix paper` at a time in a folder: an exclusive lock on the folder,
-/// held while this process lives.
-class FolderLock {
- public:
-  explicit FolderLock(const PaperStudyOptions& opt) {
-    std::error_code ec;
-    if (fs::exists(opt.out_dir, ec) && !fs::is_directory(opt.out_dir, ec))
-      throw InputError(fmt::format("{} exists and is not a folder", opt.out_dir));
-    if (opt.resume && !fs::is_directory(opt.out_dir, ec))
-      throw InputError(fmt::format("{}: no study to resume (no such folder)", opt.out_dir));
-    created_ = fs::create_directories(opt.out_dir, ec);
-    dir_ = opt.out_dir;
-    fd_ = ::open(opt.out_dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-    if (fd_ < 0)
-      throw RunError(fmt::format("cannot open the folder {}: {}", opt.out_dir,
-                                 ec ? ec.message() : std::strerror(errno)));
-    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0)
-      throw InputError(
-          fmt::format("{}: another demix paper is working in this folder", opt.out_dir));
-  }
-  /// A folder it created and nothing was written into (the study was
-  /// refused) goes again.
-  ~FolderLock() {
-    if (fd_ >= 0) ::close(fd_);
-    std::error_code ec;
-    if (created_ && fs::is_empty(dir_, ec)) fs::remove(dir_, ec);
-  }
-  FolderLock(const FolderLock&) = delete;
-  FolderLock& operator=(const FolderLock&) = delete;
-
- private:
-  std::string dir_;
-  bool created_ = false;
-  int fd_ = -1;
-};
-
 /// Bad --set or scenario: refused (exit 2) before anything starts.
 void check_scenario(const StudyOptions& o, const std::vector<double>& frictions) {
   for (double mu : frictions)
@@ -393,7 +147,7 @@ void check_scenario(const StudyOptions& o, const std::vector<double>& frictions)
 
 class Session {
  public:
-  Session(const PaperStudyOptions& opt, const Plan& plan);
+  Session(const PaperStudyOptions& opt, const StudyPlan& plan);
   void start_runs();
   /// Waits for the children to end; returns the signal that stopped the study, or 0.
   int wait(std::vector<Child>& children, bool show_runs);
@@ -411,7 +165,7 @@ class Session {
   void show_progress() const;
 
   const PaperStudyOptions& opt_;
-  const Plan& plan_;
+  const StudyPlan& plan_;
   const fs::path dir_;
   const bool continuing_;
   const bool show_;
@@ -419,11 +173,11 @@ class Session {
   std::vector<Child> runs_;
 };
 
-Session::Session(const PaperStudyOptions& opt, const Plan& plan)
+Session::Session(const PaperStudyOptions& opt, const StudyPlan& plan)
     : opt_(opt),
       plan_(plan),
       dir_(opt.out_dir),
-      continuing_(plan.what == Plan::What::kContinue),
+      continuing_(plan.what == StudyPlan::What::kContinue),
       show_(!opt.quiet && Progress::stdout_is_terminal()) {
   std::error_code ec;
   fs::create_directories(dir_ / "logs", ec);
@@ -434,7 +188,7 @@ Session::Session(const PaperStudyOptions& opt, const Plan& plan)
       fs::remove(dir_ / f, ec);
   for (double mu : opt.frictions) {
     Child c;
-    c.name = mu_label(mu);
+    c.name = run_label(mu);
     c.mu = mu;
     c.dir = (dir_ / c.name).string();
     c.log = (dir_ / "logs" / (c.name + ".log")).string();
@@ -448,7 +202,7 @@ Session::Session(const PaperStudyOptions& opt, const Plan& plan)
 
 void Session::start_runs() {
   for (Child& c : runs_) {
-    const auto args = continuing_ && started(c.dir)
+    const auto args = continuing_ && run_started(c.dir)
                           ? resume_args(opt_.executable, c.dir)
                           : run_args(opt_.executable, plan_.options, c.dir, c.mu);
     c.start = Clock::now();
@@ -584,9 +338,9 @@ void Session::record(const char* status) const {
 }  // namespace
 
 int run_paper_study(const PaperStudyOptions& opt) {
-  const FolderLock lock(opt);  // one study at a time in a folder
-  const Plan plan = plan_study(opt);
-  if (plan.what == Plan::What::kNothing) {
+  const StudyLock lock(opt);  // one study at a time in a folder
+  const StudyPlan plan = plan_study(opt);
+  if (plan.what == StudyPlan::What::kNothing) {
     fmt::print("{}: the study is complete; report: {}\n", opt.out_dir,
                (fs::path(opt.out_dir) / kReportFile).string());
     return kExitOk;

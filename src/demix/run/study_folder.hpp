@@ -1,0 +1,63 @@
+// What a study folder holds and what `demix paper` does with it (README.md,
+// "Studies"): study.json's record of the earlier sessions, the plan (start,
+// continue, or nothing to do) or a refusal, and the lock that keeps one
+// `demix paper` per folder.
+#pragma once
+
+#include <map>
+#include <string>
+
+#include "demix/run/paper_study.hpp"
+
+namespace demix {
+
+inline constexpr const char* kStudyFile = "study.json";
+inline constexpr const char* kReportFile = "report.html";
+
+/// The folder name of a study's run, e.g. "mu0.2".
+std::string run_label(double mu);
+
+/// Whether a run folder holds a run that can be continued or is complete.
+bool run_started(const std::string& dir);
+
+/// A scenario's text as a fingerprint (hex FNV-1a 64), "" when unreadable.
+std::string scenario_fingerprint(const std::string& file);
+
+/// What study.json says of the sessions before this one.
+struct StudyRecord {
+  bool has_options = false;  ///< false: made by an older demix, or damaged
+  StudyOptions options;
+  std::string scenario_fingerprint;
+  std::string status;  ///< running (or killed), stopped, failed, complete
+  int sessions = 0;
+  double wall_seconds = 0.0;
+  std::map<std::string, double> run_wall_seconds;  ///< by run ("mu0.2")
+};
+
+struct StudyPlan {
+  enum class What { kStart, kContinue, kNothing } what = What::kStart;
+  StudyOptions options;  ///< those of the study
+  StudyRecord before;    ///< of the earlier sessions (kContinue)
+};
+
+/// What to do with opt.out_dir. Throws InputError for a folder or options it
+/// refuses (another study's options, a foreign folder, a changed scenario...).
+StudyPlan plan_study(const PaperStudyOptions& opt);
+
+/// One `demix paper` at a time in a folder: an exclusive lock on the folder
+/// (created if need be), held while this object lives. A folder it created
+/// and nothing was written into (the study was refused) goes again.
+class StudyLock {
+ public:
+  explicit StudyLock(const PaperStudyOptions& opt);
+  ~StudyLock();
+  StudyLock(const StudyLock&) = delete;
+  StudyLock& operator=(const StudyLock&) = delete;
+
+ private:
+  std::string dir_;
+  bool created_ = false;
+  int fd_ = -1;
+};
+
+}  // namespace demix
