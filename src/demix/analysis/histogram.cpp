@@ -13,8 +13,9 @@ double RadiusHistogram::edge(std::size_t k) const {
 
 RadiusHistogram radius_histogram(std::span<const double> radius, double r_min, double r_max,
                                  std::size_t bins) {
-  if (!(r_min >= 0.0) || !(r_max > r_min) || !std::isfinite(r_max) || bins < 1)
-    throw std::invalid_argument("radius_histogram: need 0 <= r_min < r_max and bins >= 1");
+  if (!(r_min >= 0.0) || !(r_max >= r_min) || !std::isfinite(r_max) || bins < 1)
+    throw std::invalid_argument("radius_histogram: need 0 <= r_min <= r_max and bins >= 1");
+  if (r_max == r_min) bins = 1;  // equal spheres: one bin [r_min, r_max]
   RadiusHistogram h;
   h.r_min = r_min;
   h.r_max = r_max;
@@ -27,6 +28,10 @@ RadiusHistogram radius_histogram(std::span<const double> radius, double r_min, d
     }
     if (r > r_max || std::isnan(r)) {  // NaN counts as out of range
       ++h.above;
+      continue;
+    }
+    if (bins == 1) {  // also r_min = r_max, where the scale is infinite
+      ++h.counts[0];
       continue;
     }
     // First guess from the scaled offset, then settle against the edges that

@@ -12,22 +12,31 @@
 #include "demix/analysis/histogram.hpp"
 #include "demix/analysis/mixing.hpp"
 #include "demix/analysis/segregation.hpp"
+#include "demix/analysis/size_classes.hpp"
 #include "demix/analysis/trajectories.hpp"
 #include "demix/analysis/velocity_field.hpp"
 #include "demix/core/vec3.hpp"
+#include "demix/io/json.hpp"
 
 namespace demix {
 
-/// Defaults are the paper's (docs/analysis.md, MODEL.md "Measures").
+/// Where each default comes from: (paper) Džiugys et al. 2005; (MODEL.md) a
+/// model decision of shared/design/MODEL.md, "Measures", the paper giving no
+/// value; (ours) docs/analysis.md.
 struct PaperAnalysisParams {
-  Vec3 box{0.2, 0.4, 0.2};              ///< box [0, box.x] x [0, box.y] x [0, box.z], m
-  double r_min = 0.005, r_max = 0.015;  ///< radius range of the study, m
-  double r_v = 0.03;                    ///< averaging radius R_V of Eq. 4, m
-  double class_fraction = 0.2;          ///< "small"/"large": lowest/highest 20 % of the range
-  double velocity_cell = 0.01;          ///< cell edge of the Fig. 4 fields, m
-  std::size_t trajectory_count = 3;     ///< particles followed (Fig. 2 b)
-  std::uint64_t trajectory_seed = 1;    ///< seed of their choice
-  std::size_t histogram_bins = 10;      ///< bins of the radius histogram (Fig. 3)
+  Vec3 box{0.2, 0.4, 0.2};              ///< box [0, box.x] x [0, box.y] x [0, box.z], m (paper)
+  double r_min = 0.005, r_max = 0.015;  ///< radius range of the study, m (paper)
+  /// Averaging radius R_V of Eq. 4, m (MODEL.md: twice the largest radius; the
+  /// paper gives none). It sets the size of Π and P_B.
+  double r_v = 0.03;
+  double class_fraction = 0.2;  ///< "small"/"large": lowest/highest 20 % of the range (paper)
+  /// Up to this many distinct radii, "small" and "large" are the smallest and
+  /// largest species present (ours: choose_size_classes, docs/analysis.md).
+  std::size_t max_species = 5;
+  double velocity_cell = 0.01;        ///< cell edge of the Fig. 4 fields, m (MODEL.md)
+  std::size_t trajectory_count = 3;   ///< particles followed (Fig. 2 b) (paper)
+  std::uint64_t trajectory_seed = 1;  ///< seed of their choice (ours; a run uses its seed)
+  std::size_t histogram_bins = 10;    ///< bins of the radius histogram (Fig. 3) (ours)
 };
 
 /// The per-sample measures, one row of timeseries.csv.
@@ -48,9 +57,11 @@ struct PaperAnalysisState {
 
 class PaperAnalysis {
  public:
-  /// At the start of the production run (t = 0): picks the followed particles
-  /// from `ids` and counts the radius histogram. Throws std::invalid_argument
-  /// for inconsistent parameters.
+  /// At the start of the production run (t = 0): chooses the size classes
+  /// from the radii (choose_size_classes), picks the followed particles from
+  /// `ids` (all of them if there are fewer than trajectory_count) and counts
+  /// the radius histogram. Works for any radii, one particle included. Throws
+  /// std::invalid_argument for inconsistent parameters.
   PaperAnalysis(const PaperAnalysisParams& params, std::span<const std::int64_t> ids,
                 std::span<const double> radius);
 
@@ -67,6 +78,14 @@ class PaperAnalysis {
   /// into `dir` (which must exist). Throws demix::RunError on I/O failure.
   void write_files(const std::filesystem::path& dir) const;
 
+  /// The "small" and "large" classes in use (fixed at construction).
+  const SizeClasses& size_classes() const { return segregation_.params().classes; }
+
+  /// What the measures are for these particles, and which of them are
+  /// undefined and why: the "analysis" object of summary.json
+  /// (docs/analysis.md, "summary.json").
+  Json report() const;
+
   const PaperAnalysisParams& params() const { return params_; }
   /// The accumulated state, for checkpoints: save it, and on restart construct
   /// a PaperAnalysis with the same params and assign the saved state.
@@ -75,6 +94,9 @@ class PaperAnalysis {
 
  private:
   PaperAnalysisParams params_;
+  std::size_t particles_ = 0, distinct_radii_ = 0;  ///< at t = 0
+  std::size_t n_small_ = 0, n_large_ = 0;           ///< class sizes, at t = 0
+  double radius_lo_ = 0.0;                          ///< smallest radius, m
   MixingMeter mixing_;
   SegregationMeter segregation_;
   PaperAnalysisState state_;

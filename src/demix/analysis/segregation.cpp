@@ -28,19 +28,13 @@ SegregationMeter::SegregationMeter(const SegregationParams& params) : params_(pa
   const auto& p = params_;
   if (!(p.box_x > 0.0) || !(p.box_z > 0.0) || !std::isfinite(p.box_x) || !std::isfinite(p.box_z))
     throw std::invalid_argument("SegregationMeter: the box sizes in x and z must be positive");
-  if (!(p.r_min > 0.0) || !(p.r_max > p.r_min) || !std::isfinite(p.r_max))
-    throw std::invalid_argument("SegregationMeter: need 0 < r_min < r_max, got r_min = " +
-                                std::to_string(p.r_min) + ", r_max = " + std::to_string(p.r_max));
-  if (!(p.class_fraction > 0.0) || !(p.class_fraction <= 0.5))
-    throw std::invalid_argument("SegregationMeter: class_fraction must be in (0, 0.5]");
+  if (!(p.r_max > 0.0) || !std::isfinite(p.r_max))
+    throw std::invalid_argument("SegregationMeter: r_max must be positive, got " +
+                                std::to_string(p.r_max));
   if (p.columns_x < 0 || p.columns_z < 0)
     throw std::invalid_argument("SegregationMeter: column counts must be >= 0");
   nx_ = p.columns_x > 0 ? p.columns_x : auto_columns(p.box_x, p.r_max);
   nz_ = p.columns_z > 0 ? p.columns_z : auto_columns(p.box_z, p.r_max);
-  const double range = p.r_max - p.r_min;
-  small_hi_ = p.r_min + p.class_fraction * range;
-  large_lo_ = p.r_max - p.class_fraction * range;
-  slack_ = 1e-12 * range;
   column_top_.assign(static_cast<std::size_t>(nx_) * static_cast<std::size_t>(nz_), 0.0);
 }
 

@@ -8,6 +8,7 @@
 #include <span>
 #include <vector>
 
+#include "demix/analysis/size_classes.hpp"
 #include "demix/core/vec3.hpp"
 
 namespace demix {
@@ -15,17 +16,19 @@ namespace demix {
 struct SegregationParams {
   /// The box spans [0, box_x] x [0, box_z] in the horizontal plane, m.
   double box_x = 0.2, box_z = 0.2;
-  /// The radius range of the study (given, not taken from the sample), m.
-  double r_min = 0.005, r_max = 0.015;
-  /// "Small": r in [r_min, r_min + f (r_max - r_min)]; "large": r in
-  /// [r_max - f (r_max - r_min), r_max]. The paper's f = 0.2.
-  double class_fraction = 0.2;
+  /// The largest radius of the study, m: sets the column grid of H_PB.
+  double r_max = 0.015;
+  /// "Small" and "large" (size_classes.hpp; a run chooses them with
+  /// choose_size_classes). Default: the paper's lowest and highest 20 % of
+  /// [0.005, 0.015] m.
+  SizeClasses classes = SizeClasses::range_fraction(0.005, 0.015, 0.2);
   /// Columns of the bed-height grid along x and z; 0: round(L / (2 r_max)).
   int columns_x = 0, columns_z = 0;
 };
 
 struct SegregationResult {
-  double y_small = 0.0, y_large = 0.0, y_all = 0.0;  ///< <y>, Eq. 10, m (NaN: class empty)
+  /// <y>, Eq. 10, m. NaN for a class that is empty or does not exist.
+  double y_small = 0.0, y_large = 0.0, y_all = 0.0;
   double h_pb = 0.0;                                 ///< bed height H_PB, m (NaN: no particles)
   double Y_small = 0.0, Y_large = 0.0, Y_all = 0.0;  ///< <Y> = <y> / H_PB, Eq. 11
   std::size_t n_small = 0, n_large = 0, n_all = 0;
@@ -41,13 +44,12 @@ struct SegregationResult {
 /// and H_PB is their mean. A centre outside [0, box_x] x [0, box_z] (a sphere
 /// pressed slightly into a wall) counts in the nearest edge column.
 ///
-/// Class bounds are inclusive, with a slack of 1e-12 (r_max - r_min) so that a
-/// radius written as exactly 0.007 m falls in [0.005, 0.007] despite the
-/// rounding of 0.005 + 0.2 * 0.01.
+/// The classes are those of params.classes (bounds inclusive); with no classes
+/// (equal spheres) the small and large means are NaN and the rest is measured.
 class SegregationMeter {
  public:
-  /// Throws std::invalid_argument for a non-positive box or an empty or
-  /// inverted radius range.
+  /// Throws std::invalid_argument for a non-positive box, a non-positive r_max
+  /// or negative column counts.
   explicit SegregationMeter(const SegregationParams& params);
 
   /// Positions and radii of the same length (else std::invalid_argument).
@@ -59,13 +61,12 @@ class SegregationMeter {
   int columns_z() const { return nz_; }
 
   /// Class tests (public so that other measures and the tests agree with them).
-  bool is_small(double r) const { return r >= params_.r_min - slack_ && r <= small_hi_ + slack_; }
-  bool is_large(double r) const { return r >= large_lo_ - slack_ && r <= params_.r_max + slack_; }
+  bool is_small(double r) const { return params_.classes.is_small(r); }
+  bool is_large(double r) const { return params_.classes.is_large(r); }
 
  private:
   SegregationParams params_;
   int nx_ = 1, nz_ = 1;
-  double small_hi_ = 0.0, large_lo_ = 0.0, slack_ = 0.0;
   std::vector<double> column_top_;  ///< highest top per column; -inf: empty
 };
 

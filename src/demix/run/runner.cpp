@@ -421,6 +421,7 @@ Json run(const Scenario& sc, const RunOptions& opt, Checkpoint* resume) {
     summary["P_B_x"] = pb.pb_x;
     summary["P_B_y"] = pb.pb_y;
     summary["P_B_z"] = pb.pb_z;
+    summary["analysis"] = analysis->report();  // the size classes; measures undefined, and why
   }
   summary["final_time"] = sim.time();
   summary["final_kinetic_energy"] = sim.particles().kinetic_energy();

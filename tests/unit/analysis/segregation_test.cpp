@@ -112,15 +112,55 @@ TEST(Segregation, EmptyClassesAreNaN) {
   EXPECT_EQ(none.columns_occupied, 0);
 }
 
+TEST(Segregation, EqualSpheresHaveNoClassesButABedAndAMeanHeight) {
+  // One radius: no small or large particles (NaN), the rest measured as ever.
+  SegregationParams p;
+  p.r_max = 0.01;
+  p.classes = SizeClasses::none();
+  SegregationMeter m(p);  // round(0.2 / 0.02) = 10 columns
+  EXPECT_EQ(m.columns_x(), 10);
+  Bed bed;
+  bed.add(0.01, 0.01, 0.01, 0.01);
+  bed.add(0.01, 0.03, 0.01, 0.01);  // on the first: top 0.04
+  bed.add(0.15, 0.01, 0.15, 0.01);  // another column: top 0.02
+  const SegregationResult r = m.measure(bed.x, bed.r);
+  EXPECT_EQ(r.n_small, 0u);
+  EXPECT_EQ(r.n_large, 0u);
+  EXPECT_TRUE(std::isnan(r.y_small) && std::isnan(r.y_large));
+  EXPECT_TRUE(std::isnan(r.Y_small) && std::isnan(r.Y_large));
+  EXPECT_DOUBLE_EQ(r.y_all, 0.05 / 3);
+  EXPECT_EQ(r.columns_occupied, 2);
+  EXPECT_DOUBLE_EQ(r.h_pb, 0.03);
+  EXPECT_DOUBLE_EQ(r.Y_all, (0.05 / 3) / 0.03);
+}
+
+TEST(Segregation, SpeciesClassesTakeExactlyTheirRadius) {
+  // A ternary mixture 5, 6 and 15 mm, classes by species: the 6 mm spheres
+  // are in neither class (the paper's 20 % rule would call them small).
+  SegregationParams p;
+  p.classes = SizeClasses::species(0.005, 0.015);
+  SegregationMeter m(p);
+  Bed bed;
+  bed.add(0.1, 1.0, 0.1, 0.005);
+  bed.add(0.1, 3.0, 0.1, 0.005);
+  bed.add(0.1, 50.0, 0.1, 0.006);
+  bed.add(0.1, 7.0, 0.1, 0.015);
+  const SegregationResult r = m.measure(bed.x, bed.r);
+  EXPECT_EQ(r.n_small, 2u);
+  EXPECT_EQ(r.n_large, 1u);
+  EXPECT_EQ(r.y_small, 2.0);
+  EXPECT_EQ(r.y_large, 7.0);
+}
+
 TEST(Segregation, BadInput) {
   SegregationParams p;
-  p.r_max = p.r_min;
+  p.r_max = 0;
   EXPECT_THROW(SegregationMeter{p}, std::invalid_argument);
   p = {};
   p.box_x = 0;
   EXPECT_THROW(SegregationMeter{p}, std::invalid_argument);
   p = {};
-  p.class_fraction = 0.7;
+  p.columns_z = -1;
   EXPECT_THROW(SegregationMeter{p}, std::invalid_argument);
   SegregationMeter m(SegregationParams{});
   const std::vector<Vec3> x(2);

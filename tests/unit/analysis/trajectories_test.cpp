@@ -97,8 +97,22 @@ TEST(RadiusHistogram, RadiusOnAnEdgeFallsInTheBinItOpens) {
       EXPECT_EQ(h.counts[k], 1u) << bins << " bins, edge " << k;
     }
   }
-  EXPECT_THROW(radius_histogram({}, 0.01, 0.01), std::invalid_argument);
+  EXPECT_THROW(radius_histogram({}, 0.01, 0.005), std::invalid_argument);
+  EXPECT_THROW(radius_histogram({}, -0.01, 0.01), std::invalid_argument);
   EXPECT_THROW(radius_histogram({}, 0.005, 0.015, 0), std::invalid_argument);
+}
+
+TEST(RadiusHistogram, EqualSpheresFillOneBin) {
+  // r_min = r_max: one bin [r, r] whatever the bins asked for; another radius
+  // is outside it.
+  const std::vector<double> r = {0.01, 0.01, 0.01, 0.009, 0.02};
+  const RadiusHistogram h = radius_histogram(r, 0.01, 0.01, 10);
+  ASSERT_EQ(h.counts.size(), 1u);
+  EXPECT_EQ(h.counts[0], 3u);
+  EXPECT_EQ(h.below, 1u);
+  EXPECT_EQ(h.above, 1u);
+  EXPECT_EQ(h.edge(0), 0.01);
+  EXPECT_EQ(h.edge(1), 0.01);
 }
 
 }  // namespace
