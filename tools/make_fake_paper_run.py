@@ -2,7 +2,7 @@
 """Fabricates three plausible run folders (mu0.2/, mu0.5/, mu0.8/) in the
 layout the demix engine writes, for testing tools/paper_figures.py.
 
-    /usr/bin/python3 tools/make_fake_paper_run.py OUTDIR [--quick] [--break-claims]
+    /usr/bin/python3 tools/make_fake_paper_run.py OUTDIR [--quick] [--break-claims] [--body NAME]
 
 The data are synthetic, shaped so that every claim of the paper holds: small
 particles sink and large ones rise, faster for higher mu, with a jag at the
@@ -10,7 +10,10 @@ bar's period; P_B grows with mu; Pi(t) swings with the bar; the x-y field peaks
 near the bar's edge at ~1e-3 m/s and the x-z field at ~2.5e-4 m/s.
 --break-claims turns C1 (small sink), C4 (stronger for higher mu), C6 (P_B
 grows) and C9 (x-z speeds) false. --quick makes 40 s runs marked "quick", too
-short for the spectral tests (C3, C7).
+short for the spectral tests (C3, C7). --body NAME names the moving body
+NAME (default "bar"), its time series column NAME_displacement, and puts before
+it a static body named "bar" (a plate high on the right wall) that the tools
+must not take for the stirring bar.
 """
 
 import argparse
@@ -27,6 +30,9 @@ SAMPLE = 0.05
 BAR_FRONT, BAR_HEIGHT = 0.05, 0.05
 N = 300
 PARTICLE_COLUMNS = "id,radius,x,y,z,vx,vy,vz,wx,wy,wz"
+DECOY = {"name": "bar", "motion": {"type": "static"},
+         "rectangles": [{"origin": [BOX[0], 0.3, 0.0], "u": [0.0, 0.05, 0.0],
+                         "v": [0.0, 0.0, BOX[2]]}]}
 
 
 def triangle(t):
@@ -75,17 +81,13 @@ def write_field(path, names, n_a, n_b, va_vb_count):
                 fmt=["%.10g"] * 4 + ["%d"])
 
 
-def make_run(folder, mu, quick, broken, seed):
-    os.makedirs(folder, exist_ok=True)
-    rng = np.random.default_rng(seed)
-    duration = 40.0 if quick else 200.0
-    t = np.round(np.arange(0.0, duration + SAMPLE / 2, SAMPLE), 10)
+def write_timeseries(folder, t, s, broken, rng, body):
+    """timeseries.csv; returns Pi_x, Pi_y, Pi_z."""
+    duration = t[-1]
     bar = triangle(t)
     jag = bar / TRAVEL
-    s = (1.3 - mu) if broken else (0.3 + mu)  # segregation and mixing strength
     frac = t / duration
     noise = lambda a: rng.normal(0, a, len(t))  # noqa: E731
-
     y_small = 0.05 + (1 if broken else -1) * 0.01 * s * frac + 0.002 * jag + noise(2e-4)
     y_large = 0.08 + 0.02 * s * frac + 0.003 * jag + noise(2e-4)
     y_all = 0.065 + 0.002 * jag + noise(1e-4)
@@ -98,10 +100,14 @@ def make_run(folder, mu, quick, broken, seed):
             pi, y_small, y_large, y_all, h_pb, y_small / h_pb, y_large / h_pb, y_all / h_pb]
     write_table(os.path.join(folder, "timeseries.csv"),
                 "t,kinetic_energy,rotational_energy,contacts,max_relative_overlap,"
-                "bar_displacement,Pi_x,Pi_y,Pi_z,Pi,y_small,y_large,y_all,H_PB,Y_small,Y_large,"
-                "Y_all", cols)
-    pb = [float(np.sqrt(np.trapz(p ** 2, t) / duration)) for p in (pi_x, pi_y, pi_z)]
+                f"{body}_displacement,Pi_x,Pi_y,Pi_z,Pi,y_small,y_large,y_all,H_PB,Y_small,"
+                "Y_large,Y_all", cols)
+    return pi_x, pi_y, pi_z
 
+
+def write_packings(folder, s, quick, rng):
+    """particles_initial.csv, particles_final.csv (small ones sunk, large ones
+    risen) and the snapshot (the bar forward); returns the radii."""
     pos, rad = packing(np.random.default_rng(1234))  # the same initial packing for every mu
     write_particles(os.path.join(folder, "particles_initial.csv"), pos, rad, rng)
     final = pos.copy()
@@ -114,9 +120,12 @@ def make_run(folder, mu, quick, broken, seed):
     under = (snap[:, 0] < BAR_FRONT + TRAVEL + rad) & (snap[:, 1] < BAR_HEIGHT + rad)
     snap[under, 1] += BAR_HEIGHT
     write_particles(os.path.join(folder, f"particles_t{t_snap:g}.csv"), snap, rad, rng)
+    return rad
 
-    samples = len(t)
 
+def write_fields(folder, samples, broken):
+    """The three velocity fields: a vortex in the bed and a jet along the bar
+    edge's path in x-y, ~2.5e-4 m/s in x-z (6e-3 if broken)."""
     def bed_count(y):  # particle-samples of a cell in the bed, none above it
         return int(samples * 5) if y < 0.14 else 0
 
@@ -140,9 +149,11 @@ def make_run(folder, mu, quick, broken, seed):
     write_field(os.path.join(folder, "velocity_field_xz.csv"), "xz", 20, 20, xz)
     write_field(os.path.join(folder, "velocity_field_yz.csv"), "yz", 40, 20, yz)
 
-    ids = [7, 123, 250]
+
+def write_trajectories(folder, t):
+    frac = t / t[-1]
     rows = []
-    for k, pid in enumerate(ids):
+    for k, pid in enumerate([7, 123, 250]):
         phase = 2 * np.pi * t / (PERIOD * (3 + k))
         rows.append(np.column_stack([t, np.full(len(t), pid), 0.11 + 0.04 * np.cos(phase),
                                      0.08 + 0.03 * np.sin(phase), 0.05 + 0.05 * k + 0.01 * frac]))
@@ -151,11 +162,15 @@ def make_run(folder, mu, quick, broken, seed):
     write_table(os.path.join(folder, "trajectories.csv"), "t,id,x,y,z",
                 [rows[order, c] for c in range(5)])
 
+
+def write_histogram(folder, rad):
     edges = np.linspace(R_MIN, R_MAX, 11)
     counts, _ = np.histogram(rad, bins=edges)
     write_table(os.path.join(folder, "radius_histogram.csv"), "r_lo,r_hi,count",
                 [edges[:-1], edges[1:], counts], fmt=["%.17g", "%.17g", "%d"])
 
+
+def write_summary(folder, mu, quick, duration, pb, body):
     steps = int(duration / 2e-5)
     summary = {
         "scenario": {
@@ -164,8 +179,8 @@ def make_run(folder, mu, quick, broken, seed):
             "particles": {"count": N, "radius_min": R_MIN, "radius_max": R_MAX},
             "simulation": {"duration": duration},
             "output": {"sample_interval": SAMPLE},
-            "bodies": [{
-                "name": "bar",
+            "bodies": ([] if body == "bar" else [DECOY]) + [{
+                "name": body,
                 "rectangles": [
                     {"origin": [BAR_FRONT, 0.0, 0.0], "u": [0.0, BAR_HEIGHT, 0.0],
                      "v": [0.0, 0.0, BOX[2]]},
@@ -183,14 +198,31 @@ def make_run(folder, mu, quick, broken, seed):
         json.dump(summary, f, indent=2)
 
 
+def make_run(folder, mu, quick, broken, seed, body="bar"):
+    os.makedirs(folder, exist_ok=True)
+    rng = np.random.default_rng(seed)
+    duration = 40.0 if quick else 200.0
+    t = np.round(np.arange(0.0, duration + SAMPLE / 2, SAMPLE), 10)
+    s = (1.3 - mu) if broken else (0.3 + mu)  # segregation and mixing strength
+    pis = write_timeseries(folder, t, s, broken, rng, body)
+    pb = [float(np.sqrt(np.trapz(p ** 2, t) / duration)) for p in pis]
+    rad = write_packings(folder, s, quick, rng)
+    write_fields(folder, len(t), broken)
+    write_trajectories(folder, t)
+    write_histogram(folder, rad)
+    write_summary(folder, mu, quick, duration, pb, body)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("outdir")
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--break-claims", action="store_true")
+    ap.add_argument("--body", default="bar", help="name of the moving body")
     args = ap.parse_args()
     for k, mu in enumerate((0.2, 0.5, 0.8)):
-        make_run(os.path.join(args.outdir, f"mu{mu:g}"), mu, args.quick, args.break_claims, 10 + k)
+        make_run(os.path.join(args.outdir, f"mu{mu:g}"), mu, args.quick, args.break_claims, 10 + k,
+                 args.body)
 
 
 if __name__ == "__main__":

@@ -2,8 +2,10 @@
 """Checks tools/paper_figures.py on fabricated run folders
 (tools/make_fake_paper_run.py): every figure, report.html and claims.json are
 written; the claims hold on data made to satisfy them, fail where the data are
-made to break them, and a quick run is flagged; a missing input is reported and
-gives exit status 1. Run by CTest; takes ~10 s."""
+made to break them, and a quick run is flagged; the bar is the run's moving
+body whatever its name (a static body named "bar" is not it) and its
+displacement is read from the time series; a missing input is reported and
+gives exit status 1. Run by CTest; takes ~30 s of CPU."""
 
 import json
 import os
@@ -72,57 +74,92 @@ def check_outputs(outdir, label):
     return report
 
 
+def check_good(tmp):
+    """Data shaped to satisfy every claim, 200 s."""
+    good = os.path.join(tmp, "good")
+    make(good)
+    rc, out = figures(good)
+    check(rc == 0, f"good: exit status 0 (got {rc}): {out}")
+    report = check_outputs(good, "good")
+    data, claims = claims_of(good)
+    check(len(claims) == 9, "good: nine claims")
+    for cid, c in claims.items():
+        check(c["holds"] is True, f"good: {cid} holds ({c['measured']})")
+    check(data["quick"] is False and "Shortened run" not in report, "good: not flagged quick")
+    check(abs(claims["C6"]["measured"]["mu=0.5"]["P_B"] - 6.5e-4) < 1e-4,
+          "good: P_B of mu = 0.5 read from summary.json")
+    c8 = claims["C8"]["measured"]["mu=0.5"]
+    check(c8.get("max_speed_xy_above_bar_m_s") is not None
+          and c8["max_speed_xy_above_bar_m_s"] <= c8["max_speed_xy_m_s"]
+          and c8["xy_max_above_bar_at_m"][1] > 0.05,
+          f"good: C8 gives the largest x-y speed above the bar's top (y > 0.05 m): {c8}")
+    return good
+
+
+def check_bad(tmp):
+    """Quick data with C1, C4, C6, C9 broken; too short for C3, C7."""
+    bad = os.path.join(tmp, "bad")
+    make(bad, "--quick", "--break-claims")
+    rc, out = figures(bad)
+    check(rc == 0, f"bad: exit status 0 (got {rc}): {out}")
+    report = check_outputs(bad, "bad")
+    data, claims = claims_of(bad)
+    check(data["quick"] is True and "Shortened run" in report, "bad: flagged as quick")
+    for cid in ("C1", "C3", "C4", "C6", "C7", "C9"):
+        check(claims[cid]["holds"] is False, f"bad: {cid} fails")
+    for cid in ("C2", "C5", "C8"):
+        check(claims[cid]["holds"] is True, f"bad: {cid} still holds")
+    check("not testable" in claims["C3"]["note"], "bad: C3 says why it is not testable")
+
+
+def check_renamed(tmp, good):
+    """The moving body named "stirrer", after a static one named "bar": the
+    same claims as with the bar named "bar" (the same data); its displacement
+    comes from the time series, and without the column the run says so."""
+    renamed = os.path.join(tmp, "renamed")
+    make(renamed, "--body", "stirrer")
+    rc, out = figures(renamed)
+    check(rc == 0, f"renamed: exit status 0 (got {rc}): {out}")
+    check_outputs(renamed, "renamed")
+    _, claims_r = claims_of(renamed)
+    _, claims_g = claims_of(good)
+    check(claims_r == claims_g, "renamed: the same claims as with the body named bar")
+    check(claims_r["C7"]["measured"]["mu=0.5"].get("corr_with_bar_displacement") is not None,
+          "renamed: C7 correlates Pi with the stirrer's displacement")
+    series = os.path.join(renamed, "mu0.2", "timeseries.csv")
+    with open(series) as f:
+        text = f.read()
+    with open(series, "w") as f:
+        f.write(text.replace("stirrer_displacement", "other_displacement", 1))
+    rc, out = figures(renamed)
+    check(rc == 1 and "mu0.2: timeseries.csv has no column stirrer_displacement" in out,
+          f"renamed: a missing displacement column is reported ({rc}): {out}")
+
+
+def check_missing(good):
+    """A missing input: reported, the rest drawn, exit status 1."""
+    os.remove(os.path.join(good, "mu0.5", "trajectories.csv"))
+    rc, out = figures(good)
+    check(rc == 1, f"missing input: exit status 1 (got {rc})")
+    check("trajectories.csv" in out, "missing input: named on stderr")
+    data, _ = claims_of(good)
+    check(data["missing_figures"] == ["fig2b_trajectories.png"],
+          f"missing input: only fig2b missing ({data['missing_figures']})")
+    with open(os.path.join(good, "report.html"), encoding="utf-8") as f:
+        check("Missing or unreadable inputs" in f.read(), "missing input: in the report")
+
+
 def main():
     tmp = tempfile.mkdtemp(prefix="demix_paper_figures_")
     try:
-        # 1. Data shaped to satisfy every claim, 200 s.
-        good = os.path.join(tmp, "good")
-        make(good)
-        rc, out = figures(good)
-        check(rc == 0, f"good: exit status 0 (got {rc}): {out}")
-        report = check_outputs(good, "good")
-        data, claims = claims_of(good)
-        check(len(claims) == 9, "good: nine claims")
-        for cid, c in claims.items():
-            check(c["holds"] is True, f"good: {cid} holds ({c['measured']})")
-        check(data["quick"] is False and "Shortened run" not in report, "good: not flagged quick")
-        check(abs(claims["C6"]["measured"]["mu=0.5"]["P_B"] - 6.5e-4) < 1e-4,
-              "good: P_B of mu = 0.5 read from summary.json")
-        c8 = claims["C8"]["measured"]["mu=0.5"]
-        check(c8.get("max_speed_xy_above_bar_m_s") is not None
-              and c8["max_speed_xy_above_bar_m_s"] <= c8["max_speed_xy_m_s"]
-              and c8["xy_max_above_bar_at_m"][1] > 0.05,
-              f"good: C8 gives the largest x-y speed above the bar's top (y > 0.05 m): {c8}")
-
-        # 2. Quick data with C1, C4, C6, C9 broken; too short for C3, C7.
-        bad = os.path.join(tmp, "bad")
-        make(bad, "--quick", "--break-claims")
-        rc, out = figures(bad)
-        check(rc == 0, f"bad: exit status 0 (got {rc}): {out}")
-        report = check_outputs(bad, "bad")
-        data, claims = claims_of(bad)
-        check(data["quick"] is True and "Shortened run" in report, "bad: flagged as quick")
-        for cid in ("C1", "C3", "C4", "C6", "C7", "C9"):
-            check(claims[cid]["holds"] is False, f"bad: {cid} fails")
-        for cid in ("C2", "C5", "C8"):
-            check(claims[cid]["holds"] is True, f"bad: {cid} still holds")
-        check("not testable" in claims["C3"]["note"], "bad: C3 says why it is not testable")
-
-        # 3. --quick on the command line flags a full run too.
+        good = check_good(tmp)
+        check_bad(tmp)
+        # --quick on the command line flags a full run too.
         rc, _ = figures(good, "--quick")
         data, _ = claims_of(good)
         check(rc == 0 and data["quick"] is True, "--quick flags the report")
-
-        # 4. A missing input: reported, the rest drawn, exit status 1.
-        os.remove(os.path.join(good, "mu0.5", "trajectories.csv"))
-        rc, out = figures(good)
-        check(rc == 1, f"missing input: exit status 1 (got {rc})")
-        check("trajectories.csv" in out, "missing input: named on stderr")
-        data, _ = claims_of(good)
-        check(data["missing_figures"] == ["fig2b_trajectories.png"],
-              f"missing input: only fig2b missing ({data['missing_figures']})")
-        with open(os.path.join(good, "report.html"), encoding="utf-8") as f:
-            check("Missing or unreadable inputs" in f.read(), "missing input: in the report")
+        check_renamed(tmp, good)
+        check_missing(good)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     if failures:

@@ -1,0 +1,210 @@
+"""Run folders as demix writes them (docs/analysis.md, README "Outputs"): the
+summary with the resolved scenario, the time series and the analysis files,
+read lazily; a missing or unreadable input is recorded in `problems`, never
+raised. The bodies come from the run's own description (the resolved scenario
+in summary.json) and their displacements from its time series."""
+
+import json
+import os
+import re
+import warnings
+
+import numpy as np
+
+FIGURE_MU = 0.5  # the run drawn in Figs. 2-4
+
+
+def read_csv(path):
+    """A CSV file with a header line as {column: numpy array}."""
+    with open(path) as f:
+        header = f.readline().strip().split(",")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # an empty body warns
+        data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    if data.size == 0:
+        data = np.zeros((0, len(header)))
+    if data.shape[1] != len(header):
+        raise ValueError(f"{path}: {data.shape[1]} columns but a header of {len(header)}")
+    return {name: data[:, k] for k, name in enumerate(header)}
+
+
+def get(obj, dotted, default=None):
+    """obj["a"]["b"] for "a.b" (or a flat key "a.b")."""
+    if dotted in obj:
+        return obj[dotted]
+    cur = obj
+    for part in dotted.split("."):
+        if not isinstance(cur, dict) or part not in cur:
+            return default
+        cur = cur[part]
+    return cur
+
+
+class Body:
+    """A rigid body of the run's scenario: its rectangles at displacement 0 and
+    its direction of motion from the description, its displacement along that
+    direction from timeseries.csv (column <name>_displacement; a static body
+    has none and stays at 0)."""
+
+    def __init__(self, desc, run):
+        self.name = desc.get("name", "")
+        self.rectangles = desc.get("rectangles", [])
+        self.motion = desc.get("motion", {})
+        self.moving = self.motion.get("type", "static") != "static"
+        self.column = f"{self.name}_displacement"
+        self._run = run
+
+    def direction(self):
+        d = np.array(self.motion.get("direction", [1, 0, 0]), dtype=float)
+        n = np.linalg.norm(d)
+        return d / n if n > 0 else np.array([1.0, 0, 0])
+
+    def period(self):
+        """The period of a triangle motion (2 travel / speed), s, or None."""
+        m = self.motion
+        if m.get("type") != "triangle" or not m.get("speed") or not m.get("travel"):
+            return None
+        return 2.0 * float(m["travel"]) / float(m["speed"])
+
+    def series(self):
+        """The displacement column of the time series, or None (recorded as a
+        problem for a moving body)."""
+        ts = self._run.ts
+        if not self.moving or ts is None:
+            return None
+        if self.column not in ts or len(ts["t"]) == 0:
+            self._run.problems.append(f"{self._run.name}: timeseries.csv has no column "
+                                      f"{self.column}")
+            return None
+        return ts[self.column]
+
+    def displacement(self, t):
+        """Displacement along the direction at time t (interpolated between
+        samples), m."""
+        s = self.series()
+        return float(np.interp(t, self._run.ts["t"], s)) if s is not None else 0.0
+
+    def stroke(self):
+        """(smallest, largest) displacement of the run, m."""
+        s = self.series()
+        return (float(np.min(s)), float(np.max(s))) if s is not None else (0.0, 0.0)
+
+    def corners(self, displacement):
+        """Per rectangle, its 4 corners (4 x 3 array) at a displacement."""
+        shift = displacement * self.direction()
+        out = []
+        for r in self.rectangles:
+            o, u, v = (np.array(r[k], dtype=float) for k in ("origin", "u", "v"))
+            out.append(np.array([o, o + u, o + u + v, o + v]) + shift)
+        return out
+
+    def leading_top_edge(self):
+        """At displacement 0: the corner furthest along the motion, then
+        highest, or None."""
+        corners = self.corners(0.0)
+        if not corners:
+            return None
+        pts = np.concatenate(corners)
+        lead = pts @ self.direction()
+        front = pts[lead >= lead.max() - 1e-12]
+        return front[np.argmax(front[:, 1])]
+
+
+class Run:
+    """One run folder; inputs are read lazily and a missing one is recorded."""
+
+    def __init__(self, folder, problems):
+        self.folder = folder
+        self.name = os.path.basename(os.path.normpath(folder))
+        self.problems = problems
+        with open(os.path.join(folder, "summary.json")) as f:
+            self.summary = json.load(f)
+        self.scenario = self.summary.get("scenario", {})
+        mu = get(self.scenario, "material.friction")
+        if mu is None:
+            m = re.search(r"mu([0-9.]+)", self.name)
+            mu = float(m.group(1)) if m else float("nan")
+        self.mu = float(mu)
+        size = get(self.scenario, "domain.size", [0.2, 0.4, 0.2])
+        self.box = [float(s) for s in size]
+        self.r_min = float(get(self.scenario, "particles.radius_min", 0.005))
+        self.r_max = float(get(self.scenario, "particles.radius_max", 0.015))
+        self.quick = bool(self.summary.get("quick", False))
+        self.bodies = [Body(b, self) for b in self.scenario.get("bodies", [])]
+        # The stirrer: the first moving body (the paper's bar).
+        self.stirrer = next((b for b in self.bodies if b.moving), None)
+        self._cache = {}
+
+    def path(self, name):
+        return os.path.join(self.folder, name)
+
+    def csv(self, name):
+        """The table of file `name`, or None (recorded as a problem) if missing."""
+        if name not in self._cache:
+            try:
+                self._cache[name] = read_csv(self.path(name))
+            except (OSError, ValueError) as e:
+                self.problems.append(f"{self.name}: cannot read {name}: {e}")
+                self._cache[name] = None
+        return self._cache[name]
+
+    @property
+    def ts(self):
+        return self.csv("timeseries.csv")
+
+    def end_time(self):
+        """The last sample time, or NaN without a time series."""
+        ts = self.ts
+        return float(ts["t"][-1]) if ts is not None and len(ts["t"]) else float("nan")
+
+    def snapshot(self):
+        """(time, table) of the particles_t<time>.csv snapshot nearest 190 s,
+        or (None, None)."""
+        found = []
+        for f in os.listdir(self.folder):
+            m = re.fullmatch(r"particles_t([0-9]+(?:\.[0-9]*)?(?:[eE][-+]?[0-9]+)?)\.csv", f)
+            if m:
+                found.append((float(m.group(1)), f))
+        if not found:
+            self.problems.append(f"{self.name}: no particles_t*.csv snapshot")
+            return None, None
+        t, f = min(found, key=lambda p: abs(p[0] - 190.0))
+        return t, self.csv(f)
+
+    def stirrer_period(self):
+        return self.stirrer.period() if self.stirrer else None
+
+    def plane_field(self, plane):
+        """(a, b, va, vb, count, cell) of velocity_field_<plane>.csv as flat
+        arrays, or None."""
+        f = self.csv(f"velocity_field_{plane}.csv")
+        if f is None:
+            return None
+        cols = list(f.keys())
+        a, b = f[cols[0]], f[cols[1]]
+        ua = np.unique(a)
+        cell = float(np.min(np.diff(ua))) if len(ua) > 1 else 0.01
+        return a, b, f[cols[2]], f[cols[3]], f["count"], cell
+
+
+def load_runs(outdir, problems):
+    """The mu*/ run folders of a study, sorted by friction."""
+    runs = []
+    for entry in sorted(os.listdir(outdir)):
+        folder = os.path.join(outdir, entry)
+        if not os.path.isdir(folder) or not entry.startswith("mu"):
+            continue
+        if not os.path.exists(os.path.join(folder, "summary.json")):
+            problems.append(f"{entry}: no summary.json, folder skipped")
+            continue
+        try:
+            runs.append(Run(folder, problems))
+        except (OSError, ValueError) as e:
+            problems.append(f"{entry}: unreadable summary.json: {e}")
+    runs.sort(key=lambda r: r.mu)
+    return runs
+
+
+def figure_run(runs):
+    """The run drawn in Figs. 2-4: mu = 0.5, or the one nearest to it."""
+    return min(runs, key=lambda r: abs(r.mu - FIGURE_MU)) if runs else None
