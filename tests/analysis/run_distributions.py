@@ -185,7 +185,8 @@ def check_pb(name, summary, series):
         mean_sq = trapezoid_mean(t, [r[f"Pi_{k}"] ** 2 for r in series])
         total += summary[f"P_B_{k}"] ** 2
         check(close(summary[f"P_B_{k}"] ** 2, mean_sq, 1e-9),
-              f"{name}: P_B_{k}^2 = time mean of Pi_{k}^2 ({summary[f'P_B_{k}'] ** 2} vs {mean_sq})")
+              f"{name}: P_B_{k}^2 = time mean of Pi_{k}^2 "
+              f"({summary[f'P_B_{k}'] ** 2} vs {mean_sq})")
     mean_sq = trapezoid_mean(t, [r["Pi"] ** 2 for r in series])
     check(close(summary["P_B"] ** 2, mean_sq, 1e-9),
           f"{name}: P_B^2 = time mean of Pi^2 ({summary['P_B'] ** 2} vs {mean_sq})")
