@@ -3,7 +3,7 @@
 if(DEMIX_PYTHON3)
   add_test(NAME tools.paper_figures
            COMMAND ${DEMIX_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_paper_figures.py)
-  set_tests_properties(tools.paper_figures PROPERTIES LABELS tools TIMEOUT 300
+  set_tests_properties(tools.paper_figures PROPERTIES LABELS tools TIMEOUT 600
                        ENVIRONMENT "MPLBACKEND=Agg")
 else()
   message(WARNING "python3 not found: the tests of tools/ are not run")

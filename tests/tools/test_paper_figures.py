@@ -114,8 +114,7 @@ def check_bad(tmp):
 
 def check_renamed(tmp, good):
     """The moving body named "stirrer", after a static one named "bar": the
-    same claims as with the bar named "bar" (the same data); its displacement
-    comes from the time series, and without the column the run says so."""
+    same claims as with the bar named "bar" (the same data)."""
     renamed = os.path.join(tmp, "renamed")
     make(renamed, "--body", "stirrer")
     rc, out = figures(renamed)
@@ -126,22 +125,23 @@ def check_renamed(tmp, good):
     check(claims_r == claims_g, "renamed: the same claims as with the body named bar")
     check(claims_r["C7"]["measured"]["mu=0.5"].get("corr_with_bar_displacement") is not None,
           "renamed: C7 correlates Pi with the stirrer's displacement")
-    series = os.path.join(renamed, "mu0.2", "timeseries.csv")
-    with open(series) as f:
-        text = f.read()
-    with open(series, "w") as f:
-        f.write(text.replace("stirrer_displacement", "other_displacement", 1))
-    rc, out = figures(renamed)
-    check(rc == 1 and "mu0.2: timeseries.csv has no column stirrer_displacement" in out,
-          f"renamed: a missing displacement column is reported ({rc}): {out}")
 
 
 def check_missing(good):
-    """A missing input: reported, the rest drawn, exit status 1."""
+    """A missing input: reported, the rest drawn, exit status 1. The bar's
+    displacement is read from the time series: without its column the run
+    says so."""
     os.remove(os.path.join(good, "mu0.5", "trajectories.csv"))
+    series = os.path.join(good, "mu0.2", "timeseries.csv")
+    with open(series) as f:
+        text = f.read()
+    with open(series, "w") as f:
+        f.write(text.replace("bar_displacement", "other_displacement", 1))
     rc, out = figures(good)
     check(rc == 1, f"missing input: exit status 1 (got {rc})")
     check("trajectories.csv" in out, "missing input: named on stderr")
+    check("mu0.2: timeseries.csv has no column bar_displacement" in out,
+          f"missing input: the missing displacement column is named: {out}")
     data, _ = claims_of(good)
     check(data["missing_figures"] == ["fig2b_trajectories.png"],
           f"missing input: only fig2b missing ({data['missing_figures']})")
