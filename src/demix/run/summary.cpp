@@ -42,6 +42,7 @@ void add_measures(Json& s, const PaperAnalysis& analysis) {
   s["P_B_x"] = pb.pb_x;
   s["P_B_y"] = pb.pb_y;
   s["P_B_z"] = pb.pb_z;
+  s["analysis"] = analysis.report();  // the size classes; measures undefined, and why
 }
 
 void add_final_state(Json& s, const RunRecord& r) {
