@@ -1,5 +1,6 @@
 #include "demix/geometry/motion.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -18,6 +19,7 @@ double triangle_phase(const Motion& m, double t) {
 double Motion::displacement(double t) const {
   switch (type) {
     case Type::kStatic:
+    case Type::kRotate:
       return 0.0;
     case Type::kTriangle: {
       const double half = travel / speed;
@@ -33,6 +35,7 @@ double Motion::displacement(double t) const {
 double Motion::speed_at(double t) const {
   switch (type) {
     case Type::kStatic:
+    case Type::kRotate:
       return 0.0;
     case Type::kTriangle:
       return triangle_phase(*this, t) < travel / speed ? speed : -speed;
@@ -47,6 +50,7 @@ double Motion::speed_at(double t) const {
 double Motion::max_displacement() const {
   switch (type) {
     case Type::kStatic:
+    case Type::kRotate:
       return 0.0;
     case Type::kTriangle:
       return travel;
@@ -54,6 +58,46 @@ double Motion::max_displacement() const {
       return std::abs(amplitude);
   }
   return 0.0;
+}
+
+double Motion::angle(double t) const {
+  if (type != Type::kRotate) return 0.0;
+  if (!(spin_up > 0.0)) return angular_velocity * t;
+  if (t <= 0.0) return 0.0;
+  if (t < spin_up) return angular_velocity * t * t / (2.0 * spin_up);
+  return angular_velocity * (t - 0.5 * spin_up);
+}
+
+double Motion::angular_speed(double t) const {
+  if (type != Type::kRotate) return 0.0;
+  if (!(spin_up > 0.0)) return angular_velocity;
+  if (t <= 0.0) return 0.0;
+  if (t < spin_up) return angular_velocity * t / spin_up;
+  return angular_velocity;
+}
+
+Pose Motion::pose(double t) const {
+  Pose p;
+  if (type != Type::kRotate) {
+    p.shift = offset(t);
+    return p;
+  }
+  p.rotated = true;
+  p.rotation = Mat3::rotation(axis, angle(t));
+  p.pivot = center;
+  return p;
+}
+
+Twist Motion::twist(double t) const {
+  Twist w;
+  if (type != Type::kRotate) {
+    w.velocity = velocity(t);
+    return w;
+  }
+  w.rotating = true;
+  w.omega = axis * angular_speed(t);
+  w.point = center;  // on the axis: it does not move
+  return w;
 }
 
 const char* Motion::type_name(Type t) {
@@ -64,8 +108,19 @@ const char* Motion::type_name(Type t) {
       return "triangle";
     case Type::kSine:
       return "sine";
+    case Type::kRotate:
+      return "rotate";
   }
   return "?";
+}
+
+double max_pose_distance(const Pose& a, const Pose& b, const Vec3& lo, const Vec3& hi) {
+  double d = 0.0;
+  for (int k = 0; k < 8; ++k) {
+    const Vec3 x{k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z};
+    d = std::max(d, norm(a.to_world(x) - b.to_world(x)));
+  }
+  return d;
 }
 
 }  // namespace demix
