@@ -1,0 +1,143 @@
+#include "demix/geometry/mesh_contact.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace demix {
+
+namespace {
+
+bool has_end(const TriangleMesh::Edge& e, std::uint32_t v) {
+  return e.v[0] == v || e.v[1] == v;
+}
+
+/// h's closest point lies on edge e: inside it, or at one of its ends.
+bool on_edge(const TriangleMesh& m, const MeshHit& h, std::uint32_t e) {
+  if (h.feature == TriFeature::kEdge) return h.id == e;
+  return h.feature == TriFeature::kVertex && has_end(m.edge(e), h.id);
+}
+
+/// h's closest point is vertex v, or inside an edge from v.
+bool at_vertex(const TriangleMesh& m, const MeshHit& h, std::uint32_t v) {
+  if (h.feature == TriFeature::kVertex) return h.id == v;
+  return h.feature == TriFeature::kEdge && has_end(m.edge(h.id), v);
+}
+
+/// The contact a hit makes if it is a local minimum of the distance, with
+/// its push; false if another triangle of its edge or vertex is nearer
+/// (its closest point lies elsewhere), so that the point is not one.
+///
+/// In exact arithmetic a closest point q on an edge or a vertex is a local
+/// minimum over the surface if and only if every triangle holding q has q
+/// as its own closest point. Rounding may report, for a triangle whose
+/// closest point is q, the feature next to q instead (the edge for a
+/// vertex, the end for an edge, the face for either): accepting those as
+/// agreement keeps the true contact whatever the rounding, and the
+/// duplicates it can make are merged afterwards.
+bool accept(const TriangleMesh& m, const MeshHit& h, const std::vector<MeshHit>& hits,
+            const Vec3& c, double radius, MeshContact& out) {
+  const auto hit_of = [&](std::uint32_t u) {
+    const auto it =
+        std::lower_bound(hits.begin(), hits.end(), u,
+                         [](const MeshHit& x, std::uint32_t t) { return x.triangle < t; });
+    return it != hits.end() && it->triangle == u ? *it : m.closest(u, c);
+  };
+  bool flat = true;
+  std::uint32_t patch = m.patch_of(h.triangle);
+  if (h.feature == TriFeature::kFace) {
+    out.key = m.patch_key(patch);
+  } else if (h.feature == TriFeature::kEdge) {
+    for (std::uint32_t u : m.edge_triangles(h.id))
+      if (!on_edge(m, hit_of(u), h.id)) return false;
+    flat = m.edge(h.id).kind == EdgeKind::kFlat;
+    out.key = m.edge_key(h.id);
+  } else {
+    for (std::uint32_t u : m.vertex_triangles(h.id))
+      if (!at_vertex(m, hit_of(u), h.id)) return false;
+    flat = m.vertex_kind(h.id) == VertexKind::kFlat;
+    out.key = m.vertex_key(h.id);
+  }
+  double distance = h.distance;
+  if (flat) {  // the patch's plane, the same wherever on the patch
+    const TriangleMesh::Plane& pl = m.patch_plane(patch);
+    const double s = dot(c - pl.point, pl.normal);
+    distance = std::abs(s);
+    out.normal = s < 0.0 ? -pl.normal : pl.normal;
+    out.point = c - s * pl.normal;
+  } else if (distance > 0.0) {
+    out.normal = (c - h.point) * (1.0 / distance);
+    out.point = h.point;
+  } else {  // the centre on the edge or vertex itself: out along the face's normal
+    out.normal = m.normal(h.triangle);
+    out.point = h.point;
+  }
+  out.overlap = radius - distance;
+  out.triangle = h.triangle;
+  out.feature = h.feature;
+  out.feature_id = h.id;
+  return out.overlap > 0.0;
+}
+
+/// Of two contacts that are one, the one kept: the deeper; at equal depth a
+/// vertex before an edge before a face, then the lower triangle.
+bool better(const MeshContact& a, const MeshContact& b) {
+  if (a.overlap != b.overlap) return a.overlap > b.overlap;
+  if (a.feature != b.feature) return a.feature > b.feature;
+  return a.triangle < b.triangle;
+}
+
+}  // namespace
+
+std::size_t mesh_contacts(const TriangleMesh& mesh, const Vec3& centre, double radius,
+                          std::span<const std::uint32_t> candidates, std::vector<MeshContact>& out,
+                          MeshContactScratch& scratch) {
+  auto& hits = scratch.hits;
+  auto& found = scratch.found;
+  hits.clear();
+  found.clear();
+  for (std::uint32_t t : candidates)
+    hits.push_back(mesh.closest(t, centre));
+  std::sort(hits.begin(), hits.end(),
+            [](const MeshHit& a, const MeshHit& b) { return a.triangle < b.triangle; });
+  hits.erase(
+      std::unique(hits.begin(), hits.end(),
+                  [](const MeshHit& a, const MeshHit& b) { return a.triangle == b.triangle; }),
+      hits.end());
+  for (const MeshHit& h : hits) {
+    MeshContact c;
+    if (h.distance < radius && accept(mesh, h, hits, centre, radius, c)) found.push_back(c);
+  }
+  // One contact per key: the best of those found.
+  std::sort(found.begin(), found.end(), [](const MeshContact& a, const MeshContact& b) {
+    return a.key != b.key ? a.key < b.key : better(a, b);
+  });
+  found.erase(
+      std::unique(found.begin(), found.end(),
+                  [](const MeshContact& a, const MeshContact& b) { return a.key == b.key; }),
+      found.end());
+  // A vertex and an edge from it, both accepted, are one point seen through
+  // rounding (the distance along an edge has a single minimum): keep one.
+  // (A contact dropped here is marked by a zero overlap.)
+  for (MeshContact& v : found) {
+    if (v.feature != TriFeature::kVertex) continue;
+    for (MeshContact& e : found) {
+      if (e.feature != TriFeature::kEdge || !(e.overlap > 0.0) || !(v.overlap > 0.0)) continue;
+      if (!has_end(mesh.edge(e.feature_id), v.feature_id)) continue;
+      (better(v, e) ? e : v).overlap = 0.0;
+    }
+  }
+  std::size_t n = 0;
+  for (const MeshContact& c : found)
+    if (c.overlap > 0.0) out.push_back(c), ++n;
+  return n;
+}
+
+std::vector<MeshContact> mesh_contacts(const TriangleMesh& mesh, const Vec3& centre, double radius,
+                                       std::span<const std::uint32_t> candidates) {
+  std::vector<MeshContact> out;
+  MeshContactScratch scratch;
+  mesh_contacts(mesh, centre, radius, candidates, out, scratch);
+  return out;
+}
+
+}  // namespace demix

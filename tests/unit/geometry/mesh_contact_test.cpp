@@ -1,0 +1,186 @@
+// The contact rule for meshes: one push per contact region. A flat,
+// finely triangulated floor pushes exactly as the analytic plane wherever
+// the sphere is (face, internal edge, vertex of six triangles), under one
+// contact number; a concave crease pushes once per face; a convex edge or
+// corner once.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "demix/core/rng.hpp"
+#include "demix/geometry/mesh_contact.hpp"
+#include "demix/geometry/pose.hpp"
+#include "demix/geometry/rectangle.hpp"
+#include "mesh_fixtures.hpp"
+
+namespace demix {
+namespace {
+
+constexpr double kR = 0.005;     // sphere radius, m
+constexpr double kSkin = 0.001;  // the neighbour list's reach beyond the radius, m
+
+std::vector<MeshContact> contacts(const TriangleMesh& m, const Vec3& c) {
+  return mesh_contacts(m, c, kR, test::near(m, c, kR + kSkin));
+}
+
+// Positions over the 8 x 8 floor of 1 cm squares: on faces, on the grid's
+// edges, on its diagonals, on vertices shared by six triangles, and at
+// random.
+std::vector<Vec3> floor_positions(double y) {
+  std::vector<Vec3> p = {
+      {0.0433, y, 0.0217},  // inside a triangle
+      {0.04, y, 0.0237},    // on a grid line x = 0.04
+      {0.0433, y, 0.03},    // on a grid line z = 0.03
+      {0.045, y, 0.035},    // on a diagonal
+      {0.04, y, 0.03},      // a vertex of six triangles
+      {0.02, y, 0.06},      // another
+  };
+  Rng rng(11);
+  for (int k = 0; k < 200; ++k)
+    p.push_back({rng.uniform(0.01, 0.07), y, rng.uniform(0.01, 0.07)});
+  return p;
+}
+
+TEST(MeshContact, FlatFloorPushesOnceExactlyAsThePlane) {
+  const TriangleMesh m = test::floor_grid(0.08, 8).mesh();
+  const Plane plane{{0, 0, 0}, {0, 1, 0}};
+  for (double y : {0.004, 0.0049, 0.001}) {
+    for (const Vec3& c : floor_positions(y)) {
+      const auto found = contacts(m, c);
+      ASSERT_EQ(found.size(), 1u) << c.x << " " << c.z;
+      // The analytic plane's push, as the wall code computes it.
+      const double distance = dot(c - plane.point, plane.normal);
+      EXPECT_EQ(found[0].normal, plane.normal);
+      EXPECT_EQ(found[0].overlap, kR - distance);
+      EXPECT_EQ(found[0].key, m.patch_key(0));
+    }
+  }
+  // From below, the floor pushes down (a mesh is two-sided).
+  const auto below = contacts(m, {0.04, -0.003, 0.03});
+  ASSERT_EQ(below.size(), 1u);
+  EXPECT_EQ(below[0].normal, (Vec3{0, -1, 0}));
+  EXPECT_EQ(below[0].overlap, kR - 0.003);
+}
+
+TEST(MeshContact, TiltedFloorPushesOnceAsItsPlaneToRoundOff) {
+  // The same floor turned by 0.3 rad about (1, 2, 2)/3 and moved: its plane
+  // holds the turned origin and normal. Coordinates are below 0.2 m (ulp
+  // 2.8e-17 m); a distance sums a few dozen such roundings: 1e-15 m, and
+  // 1e-15 for the components of the unit normal.
+  const Mat3 R = Mat3::rotation(Vec3{1, 2, 2} * (1.0 / 3.0), 0.3);
+  const Vec3 shift{0.05, 0.02, 0.01};
+  test::Indexed g = test::floor_grid(0.08, 8);
+  for (Vec3& v : g.v)
+    v = R * v + shift;
+  const TriangleMesh m = g.mesh();
+  ASSERT_EQ(m.patch_count(), 1u);
+  const Plane plane{shift, R * Vec3{0, 1, 0}};
+  std::uint32_t key = UINT32_MAX;
+  for (const Vec3& local : floor_positions(0.004)) {
+    const Vec3 c = R * local + shift;
+    const auto found = contacts(m, c);
+    ASSERT_EQ(found.size(), 1u);
+    EXPECT_NEAR(norm(found[0].normal - plane.normal), 0.0, 1e-15);
+    EXPECT_NEAR(found[0].overlap, kR - dot(c - plane.point, plane.normal), 1e-15);
+    if (key == UINT32_MAX) key = found[0].key;
+    EXPECT_EQ(found[0].key, key);  // one contact number all over the floor
+  }
+}
+
+TEST(MeshContact, ConcaveCreasePushesOncePerFace) {
+  // Floor y = 0 (x in [0, 0.04]) and wall x = 0 (y in [0, 0.04]), both
+  // 4 x 4 grids, normals into the corner's free space.
+  test::Indexed g;
+  test::add_grid(g, {0, 0, 0}, {0, 0, 0.04}, {0.04, 0, 0}, 4, 4);  // normal +y
+  test::add_grid(g, {0, 0, 0}, {0, 0.04, 0}, {0, 0, 0.04}, 4, 4);  // normal +x
+  const TriangleMesh m = g.mesh();
+  ASSERT_EQ(m.patch_count(), 2u);
+  std::size_t concave = 0;
+  for (std::uint32_t e = 0; e < m.edge_count(); ++e)
+    concave += m.edge(e).kind == EdgeKind::kConcave;
+  EXPECT_EQ(concave, 4u);
+  for (double z : {0.015, 0.02, 0.01 + 1e-3}) {  // beside a crease vertex, on it, near it
+    const Vec3 c{0.0046, 0.0043, z};
+    auto found = contacts(m, c);
+    ASSERT_EQ(found.size(), 2u) << z;
+    std::sort(found.begin(), found.end(),
+              [](const MeshContact& a, const MeshContact& b) { return a.normal.x > b.normal.x; });
+    EXPECT_EQ(found[0].normal, (Vec3{1, 0, 0}));
+    EXPECT_EQ(found[0].overlap, kR - 0.0046);
+    EXPECT_EQ(found[1].normal, (Vec3{0, 1, 0}));
+    EXPECT_EQ(found[1].overlap, kR - 0.0043);
+  }
+  // Inside a box's corner, three faces push.
+  const TriangleMesh inside = test::box({0, 0, 0}, {0.04, 0.04, 0.04}, 3, false).mesh();
+  EXPECT_EQ(contacts(inside, {0.004, 0.0045, 0.0048}).size(), 3u);
+}
+
+TEST(MeshContact, ConvexEdgeAndCornerPushOnce) {
+  // The box [0, 0.04]^3 in 3 x 3 grids: its corner (0.04, 0.04, 0.04), its
+  // edges, faces. Beyond an edge or corner the push is from the closest
+  // point, along centre - point.
+  const TriangleMesh m = test::box({0, 0, 0}, {0.04, 0.04, 0.04}, 3).mesh();
+  struct Case {
+    Vec3 c, q;  // centre, closest point of the box
+  };
+  const double d = 0.0025;
+  const double g = 0.04 / 3;  // a grid vertex on the box's edges
+  const Case cases[] = {
+      {{0.04 + d, 0.04 + d, 0.02}, {0.04, 0.04, 0.02}},                  // mid-edge
+      {{0.04 + d, 0.04 + d, g}, {0.04, 0.04, g}},                        // an edge's grid vertex
+      {{0.04 + d, 0.04 + 0.5 * d, 0.04 + 0.7 * d}, {0.04, 0.04, 0.04}},  // the corner
+      {{0.04 + 0.8 * d, 0.039, 0.02}, {0.04, 0.039, 0.02}},  // the side face, near the edge
+      {{0.04 + d, 0.04 + d, 0.04 + 1.2 * d}, {0.04, 0.04, 0.04}},
+  };
+  for (const Case& k : cases) {
+    const auto found = contacts(m, k.c);
+    ASSERT_EQ(found.size(), 1u) << k.c.x << " " << k.c.y << " " << k.c.z;
+    const double dist = norm(k.c - k.q);
+    // Coordinates of 0.04 m carry 7e-18 m of rounding: a few of them.
+    EXPECT_NEAR(found[0].overlap, kR - dist, 1e-16);
+    EXPECT_NEAR(norm(found[0].normal - (k.c - k.q) * (1 / dist)), 0.0, 1e-13);
+    EXPECT_NEAR(norm(found[0].point - k.q), 0.0, 1e-16);
+  }
+}
+
+TEST(MeshContact, NumberFollowsTheRegion) {
+  // Sliding across the top of the box: one number on the top face, another
+  // on the edge, another on the side.
+  const TriangleMesh m = test::box({0, 0, 0}, {0.04, 0.04, 0.04}, 3).mesh();
+  const auto key_at = [&](const Vec3& c) {
+    const auto f = contacts(m, c);
+    EXPECT_EQ(f.size(), 1u);
+    return f.empty() ? UINT32_MAX : f[0].key;
+  };
+  const std::uint32_t top = key_at({0.005, 0.044, 0.02});
+  for (double x = 0.005; x < 0.04; x += 0.0011)
+    EXPECT_EQ(key_at({x, 0.044, 0.02 + 0.1 * x}), top);
+  const std::uint32_t edge = key_at({0.042, 0.042, 0.02});
+  const std::uint32_t side = key_at({0.044, 0.02, 0.02});
+  EXPECT_NE(edge, top);
+  EXPECT_NE(edge, side);
+  EXPECT_NE(side, top);
+}
+
+TEST(MeshContact, DoesNotDependOnTheCandidatesOrder) {
+  const TriangleMesh m = test::box({0, 0, 0}, {0.04, 0.04, 0.04}, 3).mesh();
+  Rng rng(5);
+  for (int k = 0; k < 100; ++k) {
+    const Vec3 c{rng.uniform(-0.006, 0.046), rng.uniform(-0.006, 0.046), 0.044};
+    std::vector<std::uint32_t> cand = test::near(m, c, kR + kSkin);
+    const auto a = mesh_contacts(m, c, kR, cand);
+    std::reverse(cand.begin(), cand.end());
+    cand.push_back(cand.empty() ? 0 : cand[0]);  // a repeated candidate too
+    const auto b = mesh_contacts(m, c, kR, cand);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      EXPECT_EQ(a[i].key, b[i].key);
+      EXPECT_EQ(a[i].overlap, b[i].overlap);
+      EXPECT_EQ(a[i].normal, b[i].normal);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace demix
