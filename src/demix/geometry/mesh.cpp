@@ -97,6 +97,7 @@ struct TriangleMesh::Builder {
   void grow_patches();
   void classify_edges();
   void classify_vertices();
+  void build_chains();
   void fit_planes();
 };
 
@@ -366,6 +367,73 @@ void TriangleMesh::Builder::classify_vertices() {
   }
 }
 
+// A chain is a straight run of non-flat edges between the same patches (a
+// crease between two patches, or a rim of one): two such edges meeting at a
+// vertex are one chain when they are the vertex's only non-flat edges, the
+// vertex's triangles lie in the same patches as theirs, and the far end of
+// one lies within the flat distance of the other's line. The vertex then
+// belongs to the chain. Chains are numbered by their lowest edge.
+void TriangleMesh::Builder::build_chains() {
+  const double flat = options.flat_tolerance * norm(m.bounds_.hi - m.bounds_.lo);
+  const std::uint32_t none = TriangleMesh::kNone;
+  std::vector<std::uint32_t> parent(m.edges_.size());
+  for (std::uint32_t e = 0; e < parent.size(); ++e)
+    parent[e] = e;
+  const auto root = [&](std::uint32_t e) {
+    while (parent[e] != e)
+      e = parent[e] = parent[parent[e]];
+    return e;
+  };
+  const auto patches = [&](std::span<const std::uint32_t> tris) {
+    std::array<std::uint32_t, 2> p{none, none};
+    for (std::uint32_t t : tris) {
+      const std::uint32_t q = m.patch_[t];
+      if (q == p[0] || q == p[1]) continue;
+      if (p[1] != none) return std::array<std::uint32_t, 2>{none, none};  // three or more
+      (p[0] == none ? p[0] : p[1]) = q;
+    }
+    if (p[1] != none && p[1] < p[0]) std::swap(p[0], p[1]);
+    return p;
+  };
+  m.vertex_chain_.assign(m.vertices_.size(), none);
+  std::vector<std::array<std::uint32_t, 2>> joined(m.vertices_.size(), {none, none});
+  for (std::uint32_t v = 0; v < m.vertices_.size(); ++v) {
+    std::array<std::uint32_t, 2> run{none, none};
+    int n = 0;
+    for (std::uint32_t t : m.vertex_triangles(v))
+      for (std::uint32_t e : m.tri_edges_[t]) {
+        const Edge& ed = m.edges_[e];
+        if ((ed.v[0] != v && ed.v[1] != v) || ed.kind == EdgeKind::kFlat) continue;
+        if (e == run[0] || e == run[1]) continue;
+        if (n < 2) run[std::size_t(n)] = e;
+        ++n;
+      }
+    if (n != 2) continue;
+    const Edge &a = m.edges_[run[0]], &b = m.edges_[run[1]];
+    if (a.kind == EdgeKind::kNonManifold || b.kind == EdgeKind::kNonManifold) continue;
+    const auto pv = patches(m.vertex_triangles(v));
+    if (pv[0] == none || pv != patches(m.edge_triangles(run[0])) ||
+        pv != patches(m.edge_triangles(run[1])))
+      continue;
+    const Vec3 x0 = m.vertices_[a.v[0]], d = m.vertices_[a.v[1]] - x0;
+    const Vec3 far = m.vertices_[b.v[0] == v ? b.v[1] : b.v[0]];
+    if (!(norm(cross(d, far - x0)) <= flat * norm(d))) continue;
+    parent[root(run[1])] = root(run[0]);
+    joined[v] = run;
+  }
+  m.edge_chain_.assign(m.edges_.size(), none);
+  std::vector<std::uint32_t> number(m.edges_.size(), none);
+  for (std::uint32_t e = 0; e < m.edges_.size(); ++e) {  // ascending: numbered by lowest edge
+    if (m.edges_[e].kind == EdgeKind::kFlat) continue;
+    const std::uint32_t r = root(e);
+    if (number[r] == none) number[r] = std::uint32_t(m.chains_++);
+    m.edge_chain_[e] = number[r];
+  }
+  for (std::uint32_t v = 0; v < m.vertices_.size(); ++v)
+    if (joined[v][0] != none) m.vertex_chain_[v] = m.edge_chain_[joined[v][0]];
+  report.chains = m.chains_;
+}
+
 // The patch's plane: the normal of the sum of its triangles' area vectors
 // (each turned to the seed's side), through the area-weighted centroid.
 // Exact for a patch in a coordinate plane: the normal is a unit axis and
@@ -403,6 +471,7 @@ TriangleMesh TriangleMesh::build(const TriangleSoup& soup, const MeshOptions& op
   b.grow_patches();
   b.classify_edges();
   b.classify_vertices();
+  b.build_chains();
   b.fit_planes();
   return m;
 }

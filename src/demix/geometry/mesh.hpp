@@ -49,6 +49,7 @@ struct MeshReport {
   std::size_t edges = 0, boundary_edges = 0, nonmanifold_edges = 0;
   std::size_t inconsistent_edges = 0;  ///< two triangles winding the edge the same way
   std::size_t patches = 0;
+  std::size_t chains = 0;             ///< straight runs of non-flat edges (creases, rims)
   std::vector<std::string> warnings;  ///< one line each, naming the file
 };
 
@@ -137,21 +138,30 @@ class TriangleMesh {
   /// The closest point of triangle t to p (body frame).
   MeshHit closest(std::uint32_t t, const Vec3& p) const;
 
-  // Contact regions: one number for each flat patch, each edge and each
-  // vertex. A contact on a flat feature (a face, an edge between two
-  // triangles of one patch, a vertex inside a patch) takes its patch's
-  // number, so it keeps its number while it moves across the patch.
+  // Contact regions: one number for each flat patch, each chain of edges and
+  // each other vertex. A contact on a flat feature (a face, an edge between
+  // two triangles of one patch, a vertex inside a patch) takes its patch's
+  // number; one on a straight crease or rim (collinear non-flat edges between
+  // the same patches, and the vertices between them) its chain's; so it
+  // keeps its number while it moves along the region.
   std::uint32_t patch_key(std::uint32_t p) const { return p; }
   std::uint32_t edge_key(std::uint32_t e) const {
     return edges_[e].kind == EdgeKind::kFlat ? patch_[edge_tris_[edge_start_[e]]]
-                                             : std::uint32_t(planes_.size()) + e;
+                                             : std::uint32_t(planes_.size()) + edge_chain_[e];
   }
   std::uint32_t vertex_key(std::uint32_t v) const {
-    return vertex_kind_[v] == VertexKind::kFlat ? patch_[vertex_tris_[vertex_start_[v]]]
-                                                : std::uint32_t(planes_.size() + edges_.size()) + v;
+    if (vertex_kind_[v] == VertexKind::kFlat) return patch_[vertex_tris_[vertex_start_[v]]];
+    if (vertex_chain_[v] != kNone) return std::uint32_t(planes_.size()) + vertex_chain_[v];
+    return std::uint32_t(planes_.size() + chains_) + v;
   }
   /// Keys are below this.
-  std::size_t key_count() const { return planes_.size() + edges_.size() + vertices_.size(); }
+  std::size_t key_count() const { return planes_.size() + chains_ + vertices_.size(); }
+  /// The chain of a non-flat edge (kNone for a flat one), and of a vertex
+  /// between two edges of one chain (kNone otherwise).
+  std::uint32_t edge_chain(std::uint32_t e) const { return edge_chain_[e]; }
+  std::uint32_t vertex_chain(std::uint32_t v) const { return vertex_chain_[v]; }
+  std::size_t chain_count() const { return chains_; }
+  static constexpr std::uint32_t kNone = UINT32_MAX;
 
  private:
   struct Builder;
@@ -163,6 +173,8 @@ class TriangleMesh {
   std::vector<Edge> edges_;
   std::vector<std::uint32_t> edge_start_, edge_tris_, vertex_start_, vertex_tris_;
   std::vector<VertexKind> vertex_kind_;
+  std::vector<std::uint32_t> edge_chain_, vertex_chain_;
+  std::size_t chains_ = 0;
   BoundingBox bounds_;
   double weld_ = 0;
 };

@@ -115,16 +115,29 @@ std::size_t mesh_contacts(const TriangleMesh& mesh, const Vec3& centre, double r
       std::unique(found.begin(), found.end(),
                   [](const MeshContact& a, const MeshContact& b) { return a.key == b.key; }),
       found.end());
-  // A vertex and an edge from it, both accepted, are one point seen through
-  // rounding (the distance along an edge has a single minimum): keep one.
-  // (A contact dropped here is marked by a zero overlap.)
+  // A vertex and an edge from it, both taken: where the edge's point is
+  // within the welding distance of the vertex they are one point seen
+  // through rounding (the best of them is kept); where it is farther, the
+  // vertex was taken only because its triangles' points lie on its edges,
+  // and it is no minimum (an edge's triangles hold the vertex, and one of
+  // them has a nearer point). A contact dropped here has a zero overlap.
   for (MeshContact& v : found) {
-    if (v.feature != TriFeature::kVertex) continue;
+    if (v.feature != TriFeature::kVertex || !(v.overlap > 0.0)) continue;
+    MeshContact* best = &v;
+    bool far_edge = false;
     for (MeshContact& e : found) {
-      if (e.feature != TriFeature::kEdge || !(e.overlap > 0.0) || !(v.overlap > 0.0)) continue;
+      if (e.feature != TriFeature::kEdge || !(e.overlap > 0.0)) continue;
       if (!has_end(mesh.edge(e.feature_id), v.feature_id)) continue;
-      (better(v, e) ? e : v).overlap = 0.0;
+      if (norm(e.point - v.point) > mesh.weld_distance()) {
+        far_edge = true;
+      } else if (better(e, *best)) {
+        best->overlap = 0.0;
+        best = &e;
+      } else {
+        e.overlap = 0.0;
+      }
     }
+    if (far_edge && best == &v) v.overlap = 0.0;
   }
   std::size_t n = 0;
   for (const MeshContact& c : found)

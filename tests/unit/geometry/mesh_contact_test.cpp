@@ -132,6 +132,9 @@ TEST(MeshContact, ConvexEdgeAndCornerPushOnce) {
       {{0.04 + d, 0.04 + 0.5 * d, 0.04 + 0.7 * d}, {0.04, 0.04, 0.04}},  // the corner
       {{0.04 + 0.8 * d, 0.039, 0.02}, {0.04, 0.039, 0.02}},  // the side face, near the edge
       {{0.04 + d, 0.04 + d, 0.04 + 1.2 * d}, {0.04, 0.04, 0.04}},
+      // Beyond the corner's faces but nearer an edge: the corner's other
+      // triangles find the corner, the edge's find the edge; the edge pushes.
+      {{0.04 + d, 0.04 + d, 0.04 - 0.0005}, {0.04, 0.04, 0.04 - 0.0005}},
   };
   for (const Case& k : cases) {
     const auto found = contacts(m, k.c);
@@ -157,6 +160,9 @@ TEST(MeshContact, NumberFollowsTheRegion) {
   for (double x = 0.005; x < 0.04; x += 0.0011)
     EXPECT_EQ(key_at({x, 0.044, 0.02 + 0.1 * x}), top);
   const std::uint32_t edge = key_at({0.042, 0.042, 0.02});
+  // Along the box's edge, across the grid's vertices on it: one number.
+  for (double z = 0.005; z < 0.035; z += 0.0013)
+    EXPECT_EQ(key_at({0.042, 0.0425, z}), edge);
   const std::uint32_t side = key_at({0.044, 0.02, 0.02});
   EXPECT_NE(edge, top);
   EXPECT_NE(edge, side);

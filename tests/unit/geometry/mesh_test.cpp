@@ -123,6 +123,23 @@ TEST(Mesh, CubeEdgesAreConvexOutsideConcaveInside) {
         EXPECT_EQ(m.vertex_kind(v), outward ? VertexKind::kConvex : VertexKind::kConcave);
       }
     EXPECT_EQ(corners, 20u);  // 8 corners and 12 edge midpoints
+    // Each cube edge is one chain of two edges, with its midpoint.
+    EXPECT_EQ(m.chain_count(), 12u);
+    std::size_t chained = 0;
+    for (std::uint32_t v = 0; v < m.vertex_count(); ++v)
+      chained += m.vertex_chain(v) != TriangleMesh::kNone;
+    EXPECT_EQ(chained, 12u);
+  }
+}
+
+TEST(Mesh, StraightRimsAreChainsCornersAreNot) {
+  const TriangleMesh m = test::floor_grid(0.08, 8).mesh();
+  EXPECT_EQ(m.chain_count(), 4u);  // the four sides
+  for (std::uint32_t v = 0; v < m.vertex_count(); ++v) {
+    const Vec3& x = m.vertex(v);
+    const bool corner = (x.x == 0 || x.x == 0.08) && (x.z == 0 || x.z == 0.08);
+    const bool side = !corner && (x.x == 0 || x.x == 0.08 || x.z == 0 || x.z == 0.08);
+    EXPECT_EQ(m.vertex_chain(v) != TriangleMesh::kNone, side);
   }
 }
 
@@ -146,6 +163,8 @@ TEST(Mesh, FacetedCylinderIsNotOnePatch) {
   }
   const TriangleMesh m = g.mesh();
   EXPECT_EQ(m.patch_count(), std::size_t(n));
+  // Vertical creases and rim edges: none collinear with the next.
+  EXPECT_EQ(m.chain_count(), std::size_t(3 * n));
   for (std::uint32_t e = 0; e < m.edge_count(); ++e) {
     const auto& ed = m.edge(e);
     if (ed.kind == EdgeKind::kBoundary || ed.kind == EdgeKind::kFlat) continue;
