@@ -11,16 +11,20 @@ bool has_end(const TriangleMesh::Edge& e, std::uint32_t v) {
   return e.v[0] == v || e.v[1] == v;
 }
 
-/// h's closest point lies on edge e: inside it, or at one of its ends.
-bool on_edge(const TriangleMesh& m, const MeshHit& h, std::uint32_t e) {
-  if (h.feature == TriFeature::kEdge) return h.id == e;
-  return h.feature == TriFeature::kVertex && has_end(m.edge(e), h.id);
+/// u, a triangle of edge e, agrees that q (on e) is its closest point: it
+/// reports e, or an end of e within the welding distance of q.
+bool on_edge(const TriangleMesh& m, const MeshHit& u, std::uint32_t e, const Vec3& q) {
+  if (u.feature == TriFeature::kEdge) return u.id == e;
+  return u.feature == TriFeature::kVertex && has_end(m.edge(e), u.id) &&
+         norm(u.point - q) <= m.weld_distance();
 }
 
-/// h's closest point is vertex v, or inside an edge from v.
-bool at_vertex(const TriangleMesh& m, const MeshHit& h, std::uint32_t v) {
-  if (h.feature == TriFeature::kVertex) return h.id == v;
-  return h.feature == TriFeature::kEdge && has_end(m.edge(h.id), v);
+/// u, a triangle of vertex v, agrees that v is its closest point: it reports
+/// v, or a point within the welding distance of v on an edge from v.
+bool at_vertex(const TriangleMesh& m, const MeshHit& u, std::uint32_t v) {
+  if (u.feature == TriFeature::kVertex) return u.id == v;
+  return u.feature == TriFeature::kEdge && has_end(m.edge(u.id), v) &&
+         norm(u.point - m.vertex(v)) <= m.weld_distance();
 }
 
 /// The contact a hit makes if it is a local minimum of the distance, with
@@ -31,9 +35,10 @@ bool at_vertex(const TriangleMesh& m, const MeshHit& h, std::uint32_t v) {
 /// minimum over the surface if and only if every triangle holding q has q
 /// as its own closest point. Rounding may report, for a triangle whose
 /// closest point is q, the feature next to q instead (the edge for a
-/// vertex, the end for an edge, the face for either): accepting those as
-/// agreement keeps the true contact whatever the rounding, and the
-/// duplicates it can make are merged afterwards.
+/// vertex, the end for an edge, the face for either) at a point next to q:
+/// accepting those within the welding distance as agreement keeps the true
+/// contact whatever the rounding, and the copies it can make are merged
+/// afterwards.
 bool accept(const TriangleMesh& m, const MeshHit& h, const std::vector<MeshHit>& hits,
             const Vec3& c, double radius, MeshContact& out) {
   const auto hit_of = [&](std::uint32_t u) {
@@ -48,7 +53,7 @@ bool accept(const TriangleMesh& m, const MeshHit& h, const std::vector<MeshHit>&
     out.key = m.patch_key(patch);
   } else if (h.feature == TriFeature::kEdge) {
     for (std::uint32_t u : m.edge_triangles(h.id))
-      if (!on_edge(m, hit_of(u), h.id)) return false;
+      if (!on_edge(m, hit_of(u), h.id, h.point)) return false;
     flat = m.edge(h.id).kind == EdgeKind::kFlat;
     out.key = m.edge_key(h.id);
   } else {
@@ -115,30 +120,19 @@ std::size_t mesh_contacts(const TriangleMesh& mesh, const Vec3& centre, double r
       std::unique(found.begin(), found.end(),
                   [](const MeshContact& a, const MeshContact& b) { return a.key == b.key; }),
       found.end());
-  // A vertex and an edge from it, both taken: where the edge's point is
-  // within the welding distance of the vertex they are one point seen
-  // through rounding (the best of them is kept); where it is farther, the
-  // vertex was taken only because its triangles' points lie on its edges,
-  // and it is no minimum (an edge's triangles hold the vertex, and one of
-  // them has a nearer point). A contact dropped here has a zero overlap.
-  for (MeshContact& v : found) {
-    if (v.feature != TriFeature::kVertex || !(v.overlap > 0.0)) continue;
-    MeshContact* best = &v;
-    bool far_edge = false;
-    for (MeshContact& e : found) {
-      if (e.feature != TriFeature::kEdge || !(e.overlap > 0.0)) continue;
-      if (!has_end(mesh.edge(e.feature_id), v.feature_id)) continue;
-      if (norm(e.point - v.point) > mesh.weld_distance()) {
-        far_edge = true;
-      } else if (better(e, *best)) {
-        best->overlap = 0.0;
-        best = &e;
-      } else {
-        e.overlap = 0.0;
-      }
-    }
-    if (far_edge && best == &v) v.overlap = 0.0;
+  const double weld = mesh.weld_distance();
+  // Contacts at points within the welding distance of each other are one
+  // point, which rounding showed to different triangles as different
+  // features (a face at its border, the edge or vertex there): the best is
+  // kept. (A contact dropped here has a zero overlap.)
+  std::sort(found.begin(), found.end(), better);
+  for (std::size_t i = 0; i < found.size(); ++i) {
+    if (!(found[i].overlap > 0.0)) continue;
+    for (std::size_t j = i + 1; j < found.size(); ++j)
+      if (norm(found[j].point - found[i].point) <= weld) found[j].overlap = 0.0;
   }
+  std::sort(found.begin(), found.end(),
+            [](const MeshContact& a, const MeshContact& b) { return a.key < b.key; });
   std::size_t n = 0;
   for (const MeshContact& c : found)
     if (c.overlap > 0.0) out.push_back(c), ++n;

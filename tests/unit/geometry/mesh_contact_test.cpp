@@ -190,3 +190,102 @@ TEST(MeshContact, DoesNotDependOnTheCandidatesOrder) {
 
 }  // namespace
 }  // namespace demix
+
+namespace demix {
+namespace {
+
+/// A turned and moved box in 4 x 4 grids: a closed convex mesh whose
+/// coordinates are not exact, so that closest points on edges and vertices
+/// meet rounding.
+TriangleMesh turned_box() {
+  test::Indexed g = test::box({-0.02, -0.015, -0.01}, {0.02, 0.015, 0.01}, 4);
+  const Mat3 R = Mat3::rotation(Vec3{0.36, 0.48, 0.8}, 0.9);
+  for (Vec3& v : g.v)
+    v = R * v + Vec3{0.1, 0.07, 0.05};
+  return g.mesh();
+}
+
+/// Distance from c to the convex solid the mesh bounds (0 inside), and the
+/// closest point: the least over the triangles.
+double exact_distance(const TriangleMesh& m, const Vec3& c, Vec3& q) {
+  double best = INFINITY, outside = -INFINITY;
+  for (std::uint32_t t = 0; t < m.triangle_count(); ++t) {
+    const auto& tr = m.triangle(t);
+    const TriangleClosest k =
+        closest_on_triangle(c, m.vertex(tr[0]), m.vertex(tr[1]), m.vertex(tr[2]));
+    if (norm(c - k.point) < best) best = norm(c - k.point), q = k.point;
+    outside = std::max(outside, dot(c - m.vertex(tr[0]), m.normal(t)));
+  }
+  return outside > 0 ? best : 0.0;
+}
+
+TEST(MeshContact, ConvexBodyPushesOnceAtItsClosestPoint) {
+  // Outside a convex body the distance has one minimum: every sphere
+  // touching it gets exactly one push, at the closest point, by r - d.
+  // Numbers of size 0.1 m carry 1.4e-17 m of rounding: 1e-15 m on the
+  // overlap and the point (a plane push differs from the triangle's own
+  // plane by the patch's fit), 1e-12 on the normal (a rounding of 1e-17 m
+  // over a distance of 1e-5 m or more).
+  const TriangleMesh m = turned_box();
+  Rng rng(3);
+  int tested = 0;
+  for (int k = 0; k < 4000; ++k) {
+    const Vec3 c{rng.uniform(0.07, 0.13), rng.uniform(0.04, 0.10), rng.uniform(0.02, 0.08)};
+    Vec3 q;
+    const double d = exact_distance(m, c, q);
+    if (!(d > 1e-5 && d < kR)) continue;
+    ++tested;
+    const auto found = contacts(m, c);
+    ASSERT_EQ(found.size(), 1u) << c.x << " " << c.y << " " << c.z;
+    EXPECT_NEAR(found[0].overlap, kR - d, 1e-15);
+    EXPECT_NEAR(norm(found[0].point - q), 0.0, 1e-15);
+    EXPECT_NEAR(norm(found[0].normal - (c - q) * (1 / d)), 0.0, 1e-12);
+  }
+  EXPECT_GT(tested, 500);
+}
+
+TEST(MeshContact, ConvexBodyPushesOnceOnTheBordersOfRegions) {
+  // Centres placed exactly where regions meet: above every vertex along
+  // each of its faces' normals, along the sum of two faces' normals, along
+  // the sum of all (all of them in the vertex's normal cone, the first two
+  // on its border with a face's or an edge's region), and above every
+  // edge's midpoint along its faces' normals. Rounding decides which
+  // triangle reports what; the push must be one, of depth r - 0.6 r, at the
+  // vertex or on the edge.
+  const TriangleMesh m = turned_box();
+  int tested = 0;
+  const auto check = [&](const Vec3& base, const Vec3& dir) {
+    const Vec3 c = base + dir * (0.6 * kR / norm(dir));
+    const auto found = contacts(m, c);
+    ASSERT_EQ(found.size(), 1u) << c.x << " " << c.y << " " << c.z;
+    EXPECT_NEAR(found[0].overlap, 0.4 * kR, 1e-15);
+    EXPECT_NEAR(norm(found[0].point - base), 0.0, 1e-15);
+    ++tested;
+  };
+  for (std::uint32_t v = 0; v < m.vertex_count(); ++v) {
+    std::vector<Vec3> normals;  // one per patch of the fan
+    for (std::uint32_t t : m.vertex_triangles(v)) {
+      const Vec3 n = m.patch_plane(m.patch_of(t)).normal;
+      if (std::none_of(normals.begin(), normals.end(), [&](const Vec3& x) { return x == n; }))
+        normals.push_back(n);
+    }
+    Vec3 all;
+    for (std::size_t i = 0; i < normals.size(); ++i) {
+      check(m.vertex(v), normals[i]);
+      for (std::size_t j = i + 1; j < normals.size(); ++j)
+        check(m.vertex(v), normals[i] + normals[j]);
+      all += normals[i];
+    }
+    check(m.vertex(v), all);
+  }
+  for (std::uint32_t e = 0; e < m.edge_count(); ++e) {
+    const Vec3 mid = (m.vertex(m.edge(e).v[0]) + m.vertex(m.edge(e).v[1])) * 0.5;
+    for (std::uint32_t t : m.edge_triangles(e))
+      check(mid, m.normal(t));
+  }
+  // 54 face vertices x 2, 36 edge vertices x 4, 8 corners x 7, 288 edges x 2.
+  EXPECT_EQ(tested, 884);
+}
+
+}  // namespace
+}  // namespace demix
