@@ -205,6 +205,15 @@ TriangleMesh turned_box() {
   return g.mesh();
 }
 
+/// The same box seen from inside (normals inward).
+TriangleMesh turned_box_inside() {
+  test::Indexed g = test::box({-0.02, -0.015, -0.01}, {0.02, 0.015, 0.01}, 4, false);
+  const Mat3 R = Mat3::rotation(Vec3{0.36, 0.48, 0.8}, 0.9);
+  for (Vec3& v : g.v)
+    v = R * v + Vec3{0.1, 0.07, 0.05};
+  return g.mesh();
+}
+
 /// Distance from c to the convex solid the mesh bounds (0 inside), and the
 /// closest point: the least over the triangles.
 double exact_distance(const TriangleMesh& m, const Vec3& c, Vec3& q) {
@@ -242,6 +251,38 @@ TEST(MeshContact, ConvexBodyPushesOnceAtItsClosestPoint) {
     EXPECT_NEAR(norm(found[0].normal - (c - q) * (1 / d)), 0.0, 1e-12);
   }
   EXPECT_GT(tested, 500);
+}
+
+TEST(MeshContact, InsideABoxEveryNearFacePushes) {
+  // Inside a box the local minima are the feet on the faces: every face
+  // nearer than r pushes once, by r minus its distance (1e-15 m as above).
+  const TriangleMesh m = turned_box_inside();
+  ASSERT_EQ(m.patch_count(), 6u);
+  Rng rng(9);
+  int corners = 0;
+  for (int k = 0; k < 3000; ++k) {
+    // Uniform in the box's own frame, turned into the world.
+    const Vec3 local{rng.uniform(-0.0199, 0.0199), rng.uniform(-0.0149, 0.0149),
+                     rng.uniform(-0.0099, 0.0099)};
+    const Vec3 c = Mat3::rotation(Vec3{0.36, 0.48, 0.8}, 0.9) * local + Vec3{0.1, 0.07, 0.05};
+    std::vector<double> want;
+    for (std::uint32_t p = 0; p < 6; ++p) {
+      const auto& pl = m.patch_plane(p);
+      const double d = std::abs(dot(c - pl.point, pl.normal));
+      if (d < kR) want.push_back(kR - d);
+    }
+    auto found = contacts(m, c);
+    ASSERT_EQ(found.size(), want.size());
+    std::vector<double> got;
+    for (const auto& f : found)
+      got.push_back(f.overlap);
+    std::sort(got.begin(), got.end());
+    std::sort(want.begin(), want.end());
+    for (std::size_t i = 0; i < got.size(); ++i)
+      EXPECT_NEAR(got[i], want[i], 1e-15);
+    corners += want.size() == 3;
+  }
+  EXPECT_GT(corners, 10);  // some centres near a corner, pushed by three faces
 }
 
 TEST(MeshContact, ConvexBodyPushesOnceOnTheBordersOfRegions) {
