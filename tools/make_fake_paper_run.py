@@ -161,10 +161,11 @@ def make_run(folder, mu, quick, broken, seed):
         "scenario": {
             "material": {"friction": mu, "density": 700.0},
             "domain": {"size": list(BOX)},
-            "particles": {"count": N, "radius_min": R_MIN, "radius_max": R_MAX},
+            "particles": {"count": N, "radius": {"distribution": "uniform", "min": R_MIN,
+                                                 "max": R_MAX}},
             "simulation": {"duration": duration},
             "output": {"sample_interval": SAMPLE},
-            "bodies": [{
+            "body": [{
                 "name": "bar",
                 "rectangles": [
                     {"origin": [BAR_FRONT, 0.0, 0.0], "u": [0.0, BAR_HEIGHT, 0.0],

@@ -111,11 +111,15 @@ class Run:
         self.mu = float(mu)
         size = get(self.scenario, "domain.size", [0.2, 0.4, 0.2])
         self.box = [float(s) for s in size]
-        self.r_min = float(get(self.scenario, "particles.radius_min", 0.005))
-        self.r_max = float(get(self.scenario, "particles.radius_max", 0.015))
+        # The echo uses a scenario file's names (particles.radius.min, body);
+        # runs of demix before 2026-12 wrote particles.radius_min and bodies.
+        self.r_min = float(get(self.scenario, "particles.radius.min",
+                               get(self.scenario, "particles.radius_min", 0.005)))
+        self.r_max = float(get(self.scenario, "particles.radius.max",
+                               get(self.scenario, "particles.radius_max", 0.015)))
         self.quick = bool(self.summary.get("quick", False))
-        self.bar = next((b for b in self.scenario.get("bodies", []) if b.get("name") == "bar"),
-                        None)
+        bodies = self.scenario.get("body", self.scenario.get("bodies", []))
+        self.bar = next((b for b in bodies if b.get("name") == "bar"), None)
         self._cache = {}
 
     def path(self, name):

@@ -11,10 +11,14 @@
 #include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 
 #include "demix/core/error.hpp"
+#include "demix/io/atomic_file.hpp"
 #include "demix/run/paper_study.hpp"
 #include "demix/run/runner.hpp"
+#include "demix/scenario/scenario_doc.hpp"
 #include "demix/scenario/scenario_json.hpp"
 #include "demix/scenario/setup.hpp"
 #include "demix/scenario/toml_reader.hpp"
@@ -32,8 +36,9 @@ std::string fs_self() {
 
 int validate(const std::string& file, const std::vector<std::string>& sets) {
   const Scenario sc = read_scenario_file(file, sets);
-  const Particles p = make_particles(sc);
-  const Derived d = derive(sc, p);
+  const Prepared prepared = prepare(sc);  // everything run checks before its first step
+  const Particles& p = prepared.particles;
+  const Derived& d = prepared.derived;
   fmt::print("scenario      {}\n", file);
   fmt::print("particles     {} (radius {:.4g} .. {:.4g} m){}\n", p.size(), d.radius_min,
              d.radius_max,
@@ -43,7 +48,7 @@ int validate(const std::string& file, const std::vector<std::string>& sets) {
   for (const LawValue& v : d.law_values)
     law += fmt::format("{}{} = {:.6g}{}{}", law.empty() ? "" : ", ", v.name, v.value,
                        v.unit.empty() ? "" : " ", v.unit);
-  fmt::print("contact law   {}: {}\n", sc.contact.model, law);
+  fmt::print("contact law   {}: {}\n", contact::law_name(d.law), law);
   fmt::print("restitution   e = {:.6g} for a pair of radius {:.4g} m\n", d.restitution,
              d.reference_radius);
   fmt::print("contact time  t_c = {:.6g} s (shortest)\n", d.contact_time);
@@ -59,9 +64,30 @@ int validate(const std::string& file, const std::vector<std::string>& sets) {
   fmt::print("memory        about {:.1f} MB\n", double(d.memory_bytes) / 1e6);
   fmt::print("resolved scenario and derived values:\n");
   Json j = Json::object();
+  j["scenario_file"] = sc.file;
   j["scenario"] = scenario_json(sc);
   j["derived"] = derived_json(d);
   fmt::print("{}", j.dump());
+  return kExitOk;
+}
+
+/// Rewrites the generated key tables of each document (scenario_doc.hpp).
+int update_key_tables(const std::vector<std::string>& docs) {
+  for (const std::string& doc : docs) {
+    std::ifstream in(doc, std::ios::binary);
+    if (!in) throw InputError(fmt::format("{}: cannot read the document", doc));
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::vector<std::string> tables;
+    std::string updated;
+    try {
+      updated = with_key_tables(text, &tables);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(fmt::format("{}: {}", doc, e.what()));
+    }
+    if (updated != text) write_file_atomically(doc, updated);
+    fmt::print("{}: {} key tables, {}\n", doc, tables.size(),
+               updated == text ? "up to date" : "updated");
+  }
   return kExitOk;
 }
 
@@ -108,9 +134,13 @@ int main(int argc, char** argv) {
 
   CLI::App* validate_cmd =
       app.add_subcommand("validate", "Check a scenario and print what it resolves to");
-  validate_cmd->add_option("scenario", file, "Scenario file (TOML)")->required();
+  validate_cmd->add_option("scenario", file, "Scenario file (TOML)");
   validate_cmd->add_option("--set", sets,
                            "Override a scenario key: section.key=value (repeatable)");
+  // For maintainers, not listed: regenerate the key tables of the documents
+  // (docs/scenario.md, docs/contact-laws.md) from the scenario's description.
+  std::vector<std::string> key_table_docs;
+  validate_cmd->add_option("--update-key-tables", key_table_docs)->group("");
 
   std::string resume_dir;
   CLI::App* resume_cmd = app.add_subcommand(
@@ -154,6 +184,12 @@ int main(int argc, char** argv) {
 
   try {
     if (*run_cmd) return run(file, sets, opt);
+    if (*validate_cmd && !key_table_docs.empty()) return update_key_tables(key_table_docs);
+    if (*validate_cmd && file.empty()) {
+      fmt::print(stderr,
+                 "validate: a scenario file is required\nRun with --help for more information.\n");
+      return kExitBadInput;
+    }
     if (*validate_cmd) return validate(file, sets);
     if (*resume_cmd) return resume(resume_dir, opt);
     if (*paper_cmd) {
@@ -161,7 +197,7 @@ int main(int argc, char** argv) {
       return run_paper_study(paper);
     }
   } catch (const InputError& e) {
-    fmt::print(stderr, "error: {}\n", e.what());
+    fmt::print(stderr, "error: {}\n{}", e.what(), e.excerpt());
     return kExitBadInput;
   } catch (const RunError& e) {
     // 128 + a signal: a polite stop (SIGINT, SIGTERM), not an error.

@@ -29,7 +29,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   sc.domain.size = {0.1, 0.2, 0.1};
   for (int f = 0; f < 6; ++f)
     sc.domain.walls[std::size_t(f)] = (data[0] >> f) & 1;
-  sc.material.restitution = 0.5;
+  sc.contact.settings<demix::contact::PaperLaw>().restitution = 0.5;
   try {
     const demix::Particles p = demix::make_particles(sc);
     demix::derive(sc, p);

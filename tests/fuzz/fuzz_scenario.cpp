@@ -16,8 +16,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const demix::Scenario sc = demix::read_scenario_string(text, "fuzz.toml", "/nonexistent");
     // Placement and derivation too, when cheap: a few particles, no file.
     if (sc.particles.file.empty() && sc.particles.count <= 50) {
-      const demix::Particles p = demix::make_particles(sc);
-      demix::derive(sc, p);
+      demix::prepare(sc);
     }
   } catch (const demix::InputError&) {
   }

@@ -24,7 +24,7 @@ Scenario bare(double radius, double restitution) {
   sc.simulation.gravity = {};
   sc.domain.walls.fill(false);
   sc.particles.radius_min = sc.particles.radius_max = radius;
-  sc.material.restitution = restitution;
+  sc.contact.settings<contact::PaperLaw>().restitution = restitution;
   return sc;
 }
 
@@ -131,7 +131,7 @@ TEST(Resting, SphereOnTheFloorCarriesItsWeight) {
   EXPECT_NEAR(contact, weight, 1e-3 * weight);
   // ... and the overlap is the paper law's static one, k_n r h = m g.
   const double h = 0.01 - q.x[0].y;
-  EXPECT_NEAR(d.k_n * 0.01 * h, weight, 1e-3 * weight);
+  EXPECT_NEAR(std::get<contact::PaperLaw>(d.law).params.k_n * 0.01 * h, weight, 1e-3 * weight);
 }
 
 /// Runs the demix binary; returns its exit code.

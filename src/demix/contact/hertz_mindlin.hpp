@@ -1,5 +1,7 @@
-// The Hertz-Mindlin law, the model named "hertz_mindlin". See
-// docs/contact-laws.md for the equations, parameters and their calibration.
+// The Hertz-Mindlin law, the model named "hertz_mindlin": its force
+// (hertz_mindlin_force), its scenario keys and its set-up (HertzMindlinLaw,
+// registered in laws.hpp). See docs/contact-laws.md for the equations,
+// parameters and their calibration.
 //
 // With a = sqrt(R* h) the radius of the contact area (m), for overlap h,
 // effective radius R* and effective mass m* of the contact:
@@ -23,9 +25,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "demix/contact/contact_state.hpp"
 #include "demix/contact/coulomb.hpp"
+#include "demix/contact/law_setup.hpp"
+#include "demix/core/schema.hpp"
 
 namespace demix::contact {
 
@@ -70,5 +75,67 @@ inline ContactForce hertz_mindlin_force(const HertzMindlinParams& p, const Conta
   out.force = fn * s.n + ft;
   return out;
 }
+
+/// Walls are rigid, so a wall contact has its own moduli.
+struct HertzMindlinLaw {
+  static constexpr const char* kName = "hertz_mindlin";
+  static constexpr const char* kDoc =
+      "Hertz's normal force, Mindlin's no-slip tangential stiffness, damping ∝ h^{1/4}";
+
+  /// The scenario's keys of this law.
+  struct Settings : ElasticKeys {
+    double restitution = 0.5;               ///< e of every collision
+    std::optional<double> impact_velocity;  ///< m/s: dt from t_c at this speed, else from t_R
+    double tangential_damping = 2.0 / 7.0;  ///< kappa = c_t / c_n
+
+    template <class V, class S>
+    static void describe(V& v, S& s) {
+      using namespace schema;
+      v.section("material", [&](auto& m) {
+        ElasticKeys::describe(m, s);
+        m.key(s.restitution, {.name = "restitution",
+                              .bounds = between(0.0, 1.0, true, false),
+                              .origin = kFromModel,
+                              .doc = "coefficient of restitution e of every collision (any "
+                                     "size, speed, or a wall): sets ζ_n"});
+      });
+      v.section("contact", [&](auto& c) {
+        c.key(s.impact_velocity,
+              {.name = "impact_velocity",
+               .unit = "m/s",
+               .bounds = kPositive,
+               .default_text = "—",
+               .doc = "the normal speed of the fastest collision expected; `dt = \"auto\"` is "
+                      "then t_c/20 of that collision (smallest pair and smallest sphere on a "
+                      "wall). Without it, `dt = \"auto\"` is t_R/10, t_R the Rayleigh time of "
+                      "the smallest sphere, and a `dt` above t_R/5 is refused"});
+        c.key(s.tangential_damping,
+              {.name = "tangential_damping",
+               .bounds = kNonNegative,
+               .default_text = "2/7",
+               .origin = kFromDemix,
+               .doc = "κ = c_t / c_n, the tangential damping coefficient relative to the normal "
+                      "one; 2/7 damps the slip at the rate of the overlap "
+                      "(docs/contact-laws.md)"});
+      });
+    }
+  };
+
+  HertzMindlinParams pair_params;  ///< two spheres of the material
+  HertzMindlinParams wall_params;  ///< a sphere on a rigid wall
+
+  ContactForce pair(const ContactState& s, Vec3& spring) const {
+    return hertz_mindlin_force(pair_params, s, spring);
+  }
+  ContactForce wall(const ContactState& s, Vec3& spring) const {
+    return hertz_mindlin_force(wall_params, s, spring);
+  }
+
+  /// The law for these settings: the moduli of pairs and walls, zeta_n for
+  /// the restitution, the reference collisions (at contact.impact_velocity,
+  /// or those reaching 5 % of the smallest radius), the time scale (their
+  /// contact time, or the Rayleigh time) and the damping rate.
+  static HertzMindlinLaw set_up(const Settings& s, const LawContext& c, LawDerived& d);
+};
 
 }  // namespace demix::contact

@@ -1,7 +1,9 @@
 // The linear spring-dashpot law of LAMMPS's pair style gran/hooke/history
 // (and fix wall/gran hooke/history), the model named "hooke": the same
 // arithmetic, so that a run can be compared one to one with LAMMPS and
-// LIGGGHTS (hooke/stiffness, absolute_damping off). See docs/contact-laws.md.
+// LIGGGHTS (hooke/stiffness, absolute_damping off). Its force (hooke_force),
+// its scenario keys and its set-up (HookeLaw, registered in laws.hpp). See
+// docs/contact-laws.md.
 //
 //   F_n = k_n h - m* gamma_n v_n           (not clamped: LAMMPS lets it pull)
 //   F_t = -(k_t xi + m* gamma_t v_t)       capped at mu |F_n|
@@ -20,7 +22,9 @@
 #include <numbers>
 
 #include "demix/contact/contact_state.hpp"
+#include "demix/contact/law_setup.hpp"
 #include "demix/contact/paper_calibration.hpp"
+#include "demix/core/schema.hpp"
 
 namespace demix::contact {
 
@@ -82,5 +86,68 @@ inline CollisionOutcome hooke_collision(double k_n, double m_eff, double gamma_n
   const double t_c = std::numbers::pi / std::sqrt(w2);
   return {t_c, std::exp(-beta * t_c)};
 }
+
+/// LAMMPS's gran/hooke/history; the same coefficients for walls, as
+/// fix wall/gran takes them in the peers' input (../shared/peers/lammps).
+struct HookeLaw {
+  static constexpr const char* kName = "hooke";
+  static constexpr const char* kDoc = "LAMMPS's gran/hooke/history (linear spring-dashpot)";
+
+  /// The scenario's keys of this law: pair_style gran/hooke/history
+  /// k_n k_t gamma_n gamma_t mu 1 (mu is material.friction).
+  struct Settings {
+    double k_n = 0;      ///< N/m, required
+    double k_t = 0;      ///< N/m; default 2/7 k_n (LAMMPS's NULL)
+    double gamma_n = 0;  ///< 1/s, required
+    double gamma_t = 0;  ///< 1/s; default gamma_n / 2 (LAMMPS's NULL)
+
+    template <class V, class S>
+    static void describe(V& v, S& s) {
+      using namespace schema;
+      v.section("contact", [&](auto& c) {
+        c.key(s.k_n, {.name = "k_n",
+                      .unit = "N/m",
+                      .bounds = kPositive,
+                      .required = true,
+                      .default_text = "required",
+                      .doc = "normal spring (LAMMPS's kn)"});
+        c.set(s.k_t, 2.0 / 7.0 * s.k_n);
+        c.key(s.k_t, {.name = "k_t",
+                      .unit = "N/m",
+                      .bounds = kNonNegative,
+                      .default_text = "2/7 k_n",
+                      .origin = kFromLammps,
+                      .doc = "tangential spring (LAMMPS's kt; the default is its `NULL`)"});
+        c.key(s.gamma_n, {.name = "gamma_n",
+                          .unit = "1/s",
+                          .bounds = kNonNegative,
+                          .required = true,
+                          .default_text = "required",
+                          .doc = "normal damping per unit effective mass (LAMMPS's gamman)"});
+        c.set(s.gamma_t, 0.5 * s.gamma_n);
+        c.key(s.gamma_t, {.name = "gamma_t",
+                          .unit = "1/s",
+                          .bounds = kNonNegative,
+                          .default_text = "γ_n/2",
+                          .origin = kFromLammps,
+                          .doc = "tangential damping (LAMMPS's gammat; the default is its `NULL`, "
+                                 "0 is its `dampflag 0`)"});
+      });
+    }
+  };
+
+  HookeParams params;
+
+  ContactForce pair(const ContactState& s, Vec3& spring) const {
+    return hooke_force(params, s, spring);
+  }
+  ContactForce wall(const ContactState& s, Vec3& spring) const {
+    return hooke_force(params, s, spring);
+  }
+
+  /// The law for these settings: the restitution of the reference pair, the
+  /// contact time of the lightest (refused if it is overdamped).
+  static HookeLaw set_up(const Settings& s, const LawContext& c, LawDerived& d);
+};
 
 }  // namespace demix::contact

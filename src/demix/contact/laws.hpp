@@ -1,63 +1,80 @@
-// The contact laws a scenario can choose by name. Each is a small value type
-// with the law's parameters and two calls, for particle-particle and for
-// particle-wall contacts (laws whose parameters differ against a wall keep two
-// parameter sets). The engine's pair loop is a template on the law: one loop,
+// The registry of the contact laws a scenario can choose by name
+// (contact.model). A law is one header and its .cpp (paper_law, hertz_mindlin,
+// hooke) defining a type with
+//   kName, kDoc           its name in scenario files and a one-line summary
+//   Settings              its scenario keys, with their description (describe())
+//   pair(), wall()        the force of a particle-particle and a particle-wall
+//                         contact (laws whose parameters differ against a wall
+//                         keep two parameter sets)
+//   set_up(settings, context, derived)   the law for a scenario (law_setup.hpp)
+// and one entry here, in ContactLaw. Everything else (the reader, the JSON
+// echo, the key tables of docs/scenario.md, validate, the force pass) follows
+// from this list. The engine's pair loop is a template on the law: one loop,
 // no virtual call per contact; the variant is visited once per step.
 #pragma once
 
+#include <cstddef>
+#include <string_view>
+#include <utility>
 #include <variant>
 
 #include "demix/contact/hertz_mindlin.hpp"
 #include "demix/contact/hooke.hpp"
+#include "demix/contact/law_setup.hpp"
 #include "demix/contact/paper_law.hpp"
 
 namespace demix::contact {
 
-struct PaperLaw {
-  static constexpr const char* kName = "paper";
-  PaperParams params;
-
-  ContactForce pair(const ContactState& s, Vec3& spring) const {
-    return paper_force(params, s, spring);
-  }
-  ContactForce wall(const ContactState& s, Vec3& spring) const {
-    return paper_force(params, s, spring);
-  }
-};
-
-/// Hertz-Mindlin: walls are rigid, so a wall contact has its own moduli.
-struct HertzMindlinLaw {
-  static constexpr const char* kName = "hertz_mindlin";
-  HertzMindlinParams pair_params;  ///< two spheres of the material
-  HertzMindlinParams wall_params;  ///< a sphere on a rigid wall
-
-  ContactForce pair(const ContactState& s, Vec3& spring) const {
-    return hertz_mindlin_force(pair_params, s, spring);
-  }
-  ContactForce wall(const ContactState& s, Vec3& spring) const {
-    return hertz_mindlin_force(wall_params, s, spring);
-  }
-};
-
-/// LAMMPS's gran/hooke/history; the same coefficients for walls, as
-/// fix wall/gran takes them in the peers' input (../shared/peers/lammps).
-struct HookeLaw {
-  static constexpr const char* kName = "hooke";
-  HookeParams params;
-
-  ContactForce pair(const ContactState& s, Vec3& spring) const {
-    return hooke_force(params, s, spring);
-  }
-  ContactForce wall(const ContactState& s, Vec3& spring) const {
-    return hooke_force(params, s, spring);
-  }
-};
-
+/// Every law, in the order the documentation lists them; the first is the
+/// default of contact.model.
 using ContactLaw = std::variant<PaperLaw, HertzMindlinLaw, HookeLaw>;
 
-/// The name of the law held.
+namespace detail {
+template <class V>
+struct SettingsOf;
+template <class... L>
+struct SettingsOf<std::variant<L...>> {
+  using type = std::variant<typename L::Settings...>;
+};
+}  // namespace detail
+
+/// A scenario's choice of law with its keys: the Settings of the law of the
+/// same index in ContactLaw.
+using LawSettings = detail::SettingsOf<ContactLaw>::type;
+
+/// Calls f.template operator()<Law, index>() for every law, in order.
+template <class F>
+void for_each_law(F&& f) {
+  [&]<std::size_t... I>(std::index_sequence<I...>) {
+    (f.template operator()<std::variant_alternative_t<I, ContactLaw>, I>(), ...);
+  }
+  (std::make_index_sequence<std::variant_size_v<ContactLaw>>{});
+}
+
+/// The name of the law of index i of ContactLaw.
+inline const char* law_name(std::size_t index) {
+  const char* name = "";
+  for_each_law([&]<class Law, std::size_t I>() {
+    if (I == index) name = Law::kName;
+  });
+  return name;
+}
 inline const char* law_name(const ContactLaw& law) {
-  return std::visit([](const auto& l) { return l.kName; }, law);
+  return law_name(law.index());
+}
+inline const char* law_name(const LawSettings& settings) {
+  return law_name(settings.index());
+}
+
+/// The law for a scenario's settings; fills what it implies into `derived`.
+/// Throws InputError when the law cannot be set up (e.g. hooke overdamped).
+inline ContactLaw set_up_law(const LawSettings& settings, const LawContext& context,
+                             LawDerived& derived) {
+  ContactLaw law;
+  for_each_law([&]<class Law, std::size_t I>() {
+    if (I == settings.index()) law = Law::set_up(std::get<I>(settings), context, derived);
+  });
+  return law;
 }
 
 }  // namespace demix::contact

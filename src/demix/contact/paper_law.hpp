@@ -1,5 +1,7 @@
 // The contact law of the paper (Dziugys et al. 2005, Eq. 2), the model named
-// "paper". See docs/contact-laws.md for the derivation and ../MODEL.md.
+// "paper": its force (paper_force), its scenario keys and its set-up
+// (PaperLaw, registered in laws.hpp). See docs/contact-laws.md for the
+// derivation and ../MODEL.md.
 //
 //   F_n = k_n r_ij h n - m_ij gamma_n v_n                       (clamped at >= 0)
 //   F_t = -t min( mu |F_n| , | gamma_t m_ij v_t + k_t sqrt(r_ij h) xi | )
@@ -12,9 +14,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "demix/contact/contact_state.hpp"
 #include "demix/contact/coulomb.hpp"
+#include "demix/contact/law_setup.hpp"
+#include "demix/core/schema.hpp"
 
 namespace demix::contact {
 
@@ -56,5 +61,64 @@ inline ContactForce paper_force(const PaperParams& p, const ContactState& s, Vec
   out.force = fn * s.n + ft;
   return out;
 }
+
+struct PaperLaw {
+  static constexpr const char* kName = "paper";
+  static constexpr const char* kDoc = "Eq. 2 of the paper: linear in R* h, viscous damping";
+
+  /// The scenario's keys of this law.
+  struct Settings : ElasticKeys {
+    std::optional<double> restitution = 0.5;  ///< e of the reference pair; none with gamma_n
+    std::optional<double> gamma_n;            ///< 1/s, instead of restitution
+    std::optional<double> gamma_t;            ///< 1/s; none: 2/7 gamma_n
+
+    template <class V, class S>
+    static void describe(V& v, S& s) {
+      using namespace schema;
+      v.section("material", [&](auto& m) {
+        ElasticKeys::describe(m, s);
+        m.key(s.restitution,
+              {.name = "restitution",
+               .bounds = between(0.0, 1.0, true, false),
+               .origin = kFromModel,
+               .doc = "coefficient of restitution e of a head-on collision of two mean-sized "
+                      "spheres (radius (r_min + r_max)/2 of the distribution, or the mean radius "
+                      "of a particle file); sets γ_n exactly for the law as implemented, clamp "
+                      "included"});
+        m.key(s.gamma_n, {.name = "gamma_n",
+                          .unit = "1/s",
+                          .bounds = kNonNegative,
+                          .default_text = "—",
+                          .doc = "normal damping per unit effective mass, instead of "
+                                 "`restitution` (give one, not both)"});
+        m.rule(!(m.given("restitution") && s.gamma_n), "gamma_n",
+               "give either restitution or gamma_n, not both");
+        if (s.gamma_n) m.set(s.restitution, std::nullopt);
+        m.key(s.gamma_t, {.name = "gamma_t",
+                          .unit = "1/s",
+                          .bounds = kNonNegative,
+                          .default_text = "2/7 γ_n",
+                          .origin = kFromModel,
+                          .doc = "tangential damping. The default damps the slip at the rate γ_n "
+                                 "damps the overlap; γ_t = γ_n makes Gear-6 unstable at t_c/20 "
+                                 "(docs/contact-laws.md)"});
+      });
+    }
+  };
+
+  PaperParams params;
+
+  ContactForce pair(const ContactState& s, Vec3& spring) const {
+    return paper_force(params, s, spring);
+  }
+  ContactForce wall(const ContactState& s, Vec3& spring) const {
+    return paper_force(params, s, spring);
+  }
+
+  /// The law for these settings: k_n, k_t from E and nu, gamma_n for the
+  /// restitution of the reference pair, the contact time of the smallest
+  /// pair and the smallest sphere on a wall.
+  static PaperLaw set_up(const Settings& s, const LawContext& c, LawDerived& d);
+};
 
 }  // namespace demix::contact

@@ -197,10 +197,10 @@ Json run(const Scenario& sc, const RunOptions& opt, Checkpoint* resume) {
   const StopSignalScope signals;
 
   // --- set-up ---
-  Particles particles = make_particles(sc);
-  const Derived d = derive(sc, particles);
+  Prepared prepared = prepare(sc);  // what validate checks, too
+  const Derived& d = prepared.derived;
   if (!resume) prepare_output_dir(dir, opt.overwrite);
-  Simulation sim(std::move(particles), make_walls(sc), make_config(sc, d));
+  Simulation sim(std::move(prepared.particles), make_walls(sc), make_config(sc, d));
   const double n = double(sim.particles().size());
   Checkpointer checkpoints(dir, opt.source, d, sc.output.checkpoint_interval);
   const auto blow_up_check = [&] {
@@ -228,6 +228,7 @@ Json run(const Scenario& sc, const RunOptions& opt, Checkpoint* resume) {
   {
     Scenario echoed = sc;  // the folder written to, which --out may have changed
     echoed.output.dir = dir;
+    summary["scenario_file"] = sc.file;
     summary["scenario"] = scenario_json(echoed);
   }
   Json derived = derived_json(d);
@@ -235,10 +236,8 @@ Json run(const Scenario& sc, const RunOptions& opt, Checkpoint* resume) {
   summary["contact_time"] = d.contact_time;
   summary["dt"] = d.dt;
   summary["steps"] = d.steps;
-  summary["k_n"] = d.k_n;
-  summary["k_t"] = d.k_t;
-  summary["gamma_n"] = d.gamma_n;
-  summary["gamma_t"] = d.gamma_t;
+  for (const char* k : {"k_n", "k_t", "gamma_n", "gamma_t"})  // the law's, if it has them
+    if (const auto v = d.law_value(k)) summary[k] = *v;
   summary["threads"] = omp_get_max_threads();
 
   // --- preparation: settle with the bodies at rest ---

@@ -1,107 +1,510 @@
-// Scenario: every parameter of a run, as typed and defaulted structs with
-// units. The TOML reader (toml_reader.cpp) only fills these; physics never
-// parses strings. Defaults are those of ../shared/design/MODEL.md and are
-// documented key by key in docs/scenario.md.
+// Scenario: every parameter of a run, as typed and defaulted structs. Each
+// section describes its keys once, beside its fields, in describe() (the
+// vocabulary is core/schema.hpp): key names, types, defaults (the fields'
+// initial values), units, checks, where each default comes from and a line
+// of documentation. That one description reads the TOML (toml_reader.cpp),
+// echoes the resolved scenario as JSON (scenario_json.cpp) and generates the
+// key tables of docs/scenario.md (scenario_doc.cpp). Physics never parses
+// strings. A contact law's keys live with the law (contact/laws.hpp).
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
+
 #include "demix/contact/laws.hpp"
+#include "demix/core/schema.hpp"
 #include "demix/core/vec3.hpp"
 #include "demix/geometry/walls.hpp"
 #include "demix/integrate/integrators.hpp"
 
 namespace demix {
 
+inline const std::array<schema::Option<IntegratorKind>, 2> kIntegrators = {{
+    {"gear6", IntegratorKind::kGear6,
+     "Gear's 6-value predictor-corrector (Allen & Tildesley) for positions, the 5-value "
+     "first-order Gear scheme for angular velocities"},
+    {"verlet", IntegratorKind::kVerlet, "velocity Verlet"},
+}};
+
+/// "gear6" or "verlet".
+inline std::string_view integrator_name(IntegratorKind k) {
+  for (const auto& o : kIntegrators)
+    if (o.value == k) return o.name;
+  return "";
+}
+
+enum class RadiusDistribution { kUniform };
+inline const std::array<schema::Option<RadiusDistribution>, 1> kRadiusDistributions = {{
+    {"uniform", RadiusDistribution::kUniform, "radii drawn uniformly in [min, max] (seeded)"},
+}};
+
+inline const std::array<schema::Option<Motion::Type>, 3> kMotionTypes = {{
+    {Motion::type_name(Motion::Type::kStatic), Motion::Type::kStatic, "at rest"},
+    {Motion::type_name(Motion::Type::kTriangle), Motion::Type::kTriangle,
+     "from 0 forward at `speed` to `travel`, back at the same speed, repeat (period 2 "
+     "travel/speed)"},
+    {Motion::type_name(Motion::Type::kSine), Motion::Type::kSine,
+     "amplitude · sin(2π frequency t + phase)"},
+}};
+
+/// The keys of a body's motion: every key is known whatever the type, so
+/// that switching a body to "static" (e.g. with --set) keeps the scenario
+/// valid; the keys the type needs are required, the others not echoed.
+template <class V, class S>
+void describe_motion(V& v, S& m) {
+  using namespace schema;
+  using T = Motion::Type;
+  v.choice(m.type, {.name = "type", .origin = kFromDemix, .doc = "the motion"}, kMotionTypes);
+  const bool moving = m.type != T::kStatic, tri = m.type == T::kTriangle, sine = m.type == T::kSine;
+  v.key(m.direction, {.name = "direction",
+                      .used = moving,
+                      .origin = kFromDemix,
+                      .doc = "the displacement's direction (normalised)"});
+  v.rule(!moving || norm(m.direction) > 0, "direction", "must not be the zero vector");
+  v.set(m.direction,
+        norm(m.direction) > 0 ? m.direction * (1.0 / norm(m.direction)) : Vec3{1, 0, 0});
+  v.context(tri ? "a triangle motion" : "a sine motion");
+  const Bounds tri_bounds = tri ? kPositive : kAnyNumber,
+               sine_bounds = sine ? kPositive : kAnyNumber;
+  v.key(m.speed, {.name = "speed",
+                  .unit = "m/s",
+                  .bounds = tri_bounds,
+                  .required = tri,
+                  .used = tri,
+                  .default_text = "—",
+                  .doc = "`triangle`: required, > 0"});
+  v.key(m.travel, {.name = "travel",
+                   .unit = "m",
+                   .bounds = tri_bounds,
+                   .required = tri,
+                   .used = tri,
+                   .default_text = "—",
+                   .doc = "`triangle`: required, > 0"});
+  v.key(m.amplitude, {.name = "amplitude",
+                      .unit = "m",
+                      .bounds = sine_bounds,
+                      .required = sine,
+                      .used = sine,
+                      .default_text = "—",
+                      .doc = "`sine`: required, > 0"});
+  v.key(m.frequency, {.name = "frequency",
+                      .unit = "Hz",
+                      .bounds = sine_bounds,
+                      .required = sine,
+                      .used = sine,
+                      .default_text = "—",
+                      .doc = "`sine`: required, > 0"});
+  v.key(m.phase, {.name = "phase",
+                  .unit = "rad",
+                  .used = sine,
+                  .origin = kFromDemix,
+                  .doc = "`sine`: the phase at t = 0"});
+}
+
+/// The keys of a rectangle of a body.
+template <class V, class S>
+void describe_rectangle(V& v, S& r) {
+  using namespace schema;
+  v.rule(v.given("origin") && v.given("u") && v.given("v"), "origin",
+         "a rectangle needs origin, u and v");
+  v.key(r.origin, {.name = "origin",
+                   .unit = "m",
+                   .default_text = "required",
+                   .doc = "a corner, at displacement 0"});
+  v.key(r.u, {.name = "u", .unit = "m", .default_text = "required", .doc = "an edge vector"});
+  v.key(r.v, {.name = "v",
+              .unit = "m",
+              .default_text = "required",
+              .doc = "the other edge vector, perpendicular to `u`"});
+  v.rule(norm(r.u) > 0, "u", "edge vector must not be zero");
+  v.rule(norm(r.v) > 0, "v", "edge vector must not be zero");
+  v.rule(std::abs(dot(r.u, r.v)) <= 1e-9 * norm(r.u) * norm(r.v), "v",
+         "edge vectors u and v must be perpendicular");
+}
+
+/// The keys of body k of `bodies` (whose earlier bodies are read).
+template <class V, class S, class Bodies>
+void describe_body(V& v, S& b, std::size_t k, const Bodies& bodies) {
+  using namespace schema;
+  v.set(b.name, fmt::format("body{}", k));
+  v.key(b.name, {.name = "name",
+                 .default_text = "\"body<k>\"",
+                 .origin = kFromDemix,
+                 .doc = "unique; the time series column `<name>_displacement`"});
+  v.rule(!b.name.empty(), "name", "must not be empty");
+  for (std::size_t j = 0; j < k && j < bodies.size(); ++j)
+    v.rule(bodies[j].name != b.name, "name", fmt::format("duplicate body name \"{}\"", b.name));
+  v.tables(b.rectangles,
+           TableArray{.key = Key{.name = "rectangles",
+                                 .required = true,
+                                 .doc = "`[{ origin = [x,y,z], u = [..], v = [..] }, ...]`: "
+                                        "rectangles at displacement 0. Contacts with a rectangle "
+                                        "use its closest point (face, edge or corner); a sphere "
+                                        "touching several rectangles of one body on an edge or "
+                                        "corner they share is pushed once"},
+                      .missing = "missing: a body needs at least one rectangle",
+                      .not_array = "must be a non-empty array of { origin, u, v } tables",
+                      .not_table = "must be a table { origin = [..], u = [..], v = [..] }"},
+           [](auto& t, auto& r, std::size_t) { describe_rectangle(t, r); });
+  v.table({.name = "motion",
+           .doc = "the prescribed motion; its clock is the production run's "
+                  "(t = 0 after the preparation)"},
+          [&](auto& t) { describe_motion(t, b.motion); });
+}
+
 struct Scenario {
   std::string file;      ///< the scenario file ("" when read from a string)
   std::string base_dir;  ///< relative paths resolve against this folder
 
   struct Simulation {
-    double duration = 200.0;   ///< production time, s
-    std::optional<double> dt;  ///< s; empty = "auto" (t_c / 20)
-    bool force_dt = false;     ///< accept dt > t_c / 10
-    /// Stop the run (blow-up, exit 3) when an overlap exceeds this fraction
-    /// of the smaller radius of a pair (of the radius against a wall).
+    double duration = 200.0;   ///< s
+    std::optional<double> dt;  ///< s; empty = "auto"
+    bool force_dt = false;
     double max_overlap = 0.5;
     IntegratorKind integrator = IntegratorKind::kGear6;
     std::uint64_t seed = 42;
     Vec3 gravity{0.0, -9.81, 0.0};  ///< m/s^2
+
+    template <class V, class S>
+    static void describe(V& v, S& s) {
+      using namespace schema;
+      v.key(s.duration, {.name = "duration",
+                         .unit = "s",
+                         .bounds = kPositive,
+                         .origin = kFromPaper,
+                         .doc = "simulated time of the production run (after the preparation)"});
+      v.number_or_auto(
+          s.dt,
+          {.name = "dt",
+           .unit = "s",
+           .bounds = kPositive,
+           .origin = kFromModel,
+           .doc = "time step, or `\"auto\"`: t_c/20 (t_c: the shortest contact duration the "
+                  "particle sizes allow, see below), lowered if the damping needs it, and "
+                  "rounded down so that `output.sample_interval` is a whole number of steps"});
+      v.key(s.force_dt, {.name = "force_dt",
+                         .used = s.dt.has_value(),
+                         .origin = kFromDemix,
+                         .doc = "accept a `dt` above t_c/10 or above the damping limit (otherwise "
+                                "refused with the reason)"});
+      v.key(s.max_overlap,
+            {.name = "max_overlap",
+             .bounds = between(0.0, 2.0, true, false),
+             .origin = kFromDemix,
+             .doc = "stop the run (exit 3, \"blow-up\") when a contact's overlap exceeds this "
+                    "fraction of the smaller radius of the pair (of the radius against a wall)"});
+      v.choice(s.integrator, {.name = "integrator", .origin = kFromPaper, .doc = "the integrator"},
+               kIntegrators);
+      v.key(s.seed, {.name = "seed",
+                     .bounds = at_least(0),
+                     .origin = kFromDemix,
+                     .doc = "seeds the radii, the random placement and the choice of the tracked "
+                            "particles"});
+      v.key(s.gravity,
+            {.name = "gravity", .unit = "m/s²", .origin = kFromModel, .doc = "y is vertical"});
+    }
   } simulation;
 
   struct Domain {
     Vec3 size{0.2, 0.4, 0.2};  ///< box [0,Lx] x [0,Ly] x [0,Lz], m
     /// Faces that are walls, in the order x-, x+, y-, y+, z-, z+.
     std::array<bool, 6> walls{true, true, true, false, true, true};
+
+    template <class V, class S>
+    static void describe(V& v, S& s) {
+      using namespace schema;
+      v.key(s.size, {.name = "size",
+                     .unit = "m",
+                     .origin = kFromPaper,
+                     .doc = "the box [0, Lx] × [0, Ly] × [0, Lz]"});
+      v.rule(s.size.x > 0 && s.size.y > 0 && s.size.z > 0, "size", "every size must be > 0");
+      v.faces(s.walls, {.name = "walls",
+                        .origin = kFromModel,
+                        .doc = "the faces that are walls (infinite planes), from `\"x-\"`, "
+                               "`\"x+\"`, `\"y-\"`, `\"y+\"`, `\"z-\"`, `\"z+\"`; `[]` for none. "
+                               "The top is open by default: particles may start above the box"});
+    }
   } domain;
 
-  struct Material {
-    double density = 700.0;         ///< kg/m^3
-    double youngs_modulus = 1.0e7;  ///< Pa
-    double poisson_ratio = 0.3;
-    double friction = 0.5;              ///< Coulomb coefficient mu
-    std::optional<double> restitution;  ///< target e for a mean-sized pair
-    std::optional<double> gamma_n;      ///< 1/s, instead of restitution
-    std::optional<double> gamma_t;      ///< 1/s; default gamma_n
-  } material;
-
-  /// The contact law and the keys only it takes (docs/contact-laws.md). The
-  /// reader refuses a key that does not belong to the chosen model.
+  /// The contact law and its keys (contact/laws.hpp); they are read in
+  /// [contact] and [material], and a key of another law is refused, naming it.
   struct Contact {
-    std::string model = "paper";  ///< "paper", "hertz_mindlin" or "hooke"
-    // hertz_mindlin
-    std::optional<double> impact_velocity;  ///< m/s: dt from t_c at this speed, else from t_R
-    double tangential_damping = 2.0 / 7.0;  ///< c_t / c_n
-    // hooke (LAMMPS gran/hooke/history)
-    double k_n = 0;      ///< N/m, required
-    double k_t = 0;      ///< N/m; default 2/7 k_n (LAMMPS's NULL)
-    double gamma_n = 0;  ///< 1/s, required
-    double gamma_t = 0;  ///< 1/s; default gamma_n / 2 (LAMMPS's NULL)
+    contact::LawSettings law;  ///< the first law of the registry ("paper") by default
+
+    /// The settings of law L (which the scenario must hold).
+    template <class L>
+    typename L::Settings& settings() {
+      return std::get<typename L::Settings>(law);
+    }
+    template <class L>
+    const typename L::Settings& settings() const {
+      return std::get<typename L::Settings>(law);
+    }
+
+    template <class V, class S>
+    static void describe(V& v, S& s) {
+      using namespace schema;
+      v.law(s.law,
+            {.name = "model",
+             .origin = kFromPaper,
+             .doc = "the contact law (equations in `docs/contact-laws.md`; its keys below)"});
+      v.law_keys(s.law, "contact");
+    }
   } contact;
 
+  struct Material {
+    double density = 700.0;  ///< kg/m^3
+    double friction = 0.5;   ///< Coulomb coefficient mu
+
+    template <class V, class S, class L>
+    static void describe(V& v, S& s, L& law) {
+      using namespace schema;
+      v.key(s.density, {.name = "density",
+                        .unit = "kg/m³",
+                        .bounds = kPositive,
+                        .origin = kFromPaper,
+                        .doc = "mass 4/3 π r³ ρ, moment of inertia 2/5 m r²"});
+      v.key(s.friction, {.name = "friction",
+                         .bounds = kNonNegative,
+                         .origin = kFromPaper,
+                         .doc = "Coulomb coefficient μ (the paper runs 0.2, 0.5 and 0.8)"});
+      v.law_keys(law, "material");
+    }
+  } material;
+
   struct Neighbor {
-    double skin = 1.0e-3;  ///< Verlet skin, m
+    double skin = 1.0e-3;  ///< m
+
+    template <class V, class S>
+    static void describe(V& v, S& s) {
+      using namespace schema;
+      v.key(s.skin, {.name = "skin",
+                     .unit = "m",
+                     .bounds = kPositive,
+                     .origin = kFromDemix,
+                     .doc = "Verlet skin: pairs whose surfaces are closer than this are listed; "
+                            "the lists are rebuilt when a particle has moved more than half the "
+                            "skin (or a particle and a moving body together more than the skin)"});
+    }
   } neighbor;
 
   struct ParticleSource {
     std::int64_t count = 1600;
-    std::string distribution = "uniform";
+    RadiusDistribution distribution = RadiusDistribution::kUniform;
     double radius_min = 0.005;  ///< m
     double radius_max = 0.015;  ///< m
     std::string file;           ///< CSV of particles (replaces count/radius), resolved path
+
+    template <class V, class S>
+    static void describe(V& v, S& s) {
+      using namespace schema;
+      v.path(s.file, {.name = "file",
+                      .used = !s.file.empty(),
+                      .default_text = "—",
+                      .doc = "a CSV of particles instead of `count` and `radius` (below)"});
+      v.rule(!(v.given("file") && s.file.empty()), "file", "must not be empty");
+      if (!s.file.empty()) {
+        v.rule(!v.given("count") && !v.given("radius"), "file",
+               "give either file or count/radius, not both");
+        v.set(s.count, 0);
+        return;
+      }
+      v.key(s.count, {.name = "count",
+                      .bounds = at_least(1),
+                      .origin = kFromPaper,
+                      .doc = "number of spheres"});
+      v.rule(s.count <= 100'000'000, "count", "is too large (limit 1e8)");
+      if (v.holds_number("radius")) {  // equal spheres
+        double r = 0;
+        v.key(r, {.name = "radius", .unit = "m", .bounds = kPositive});
+        v.set(s.radius_min, r);
+        v.set(s.radius_max, r);
+        return;
+      }
+      v.table({.name = "radius", .doc = "the radii: this table, or a number for equal spheres"},
+              [&](auto& t) {
+                t.choice(s.distribution,
+                         {.name = "distribution", .origin = kFromPaper, .doc = "the distribution"},
+                         kRadiusDistributions);
+                t.key(s.radius_min, {.name = "min",
+                                     .unit = "m",
+                                     .bounds = kPositive,
+                                     .origin = kFromPaper,
+                                     .doc = "the smallest radius"});
+                t.key(s.radius_max, {.name = "max",
+                                     .unit = "m",
+                                     .bounds = kPositive,
+                                     .origin = kFromPaper,
+                                     .doc = "the largest radius, ≥ `min`"});
+                t.rule(s.radius_max >= s.radius_min, "max", "must be >= min");
+              });
+    }
   } particles;
 
   std::vector<Body> bodies;
 
   struct Preparation {
-    bool settle = false;           ///< let the placed particles settle before t = 0
-    double min_time = 0.5;         ///< s of settling at least
-    double max_time = 5.0;         ///< s of settling at most
-    double kinetic_energy = 1e-7;  ///< settled when KE per particle (J) stays below this
-    double check_interval = 0.05;  ///< s between checks
+    bool settle = false;
+    double min_time = 0.5;         ///< s
+    double max_time = 5.0;         ///< s
+    double kinetic_energy = 1e-7;  ///< J per particle
+    double check_interval = 0.05;  ///< s
+
+    template <class V, class S>
+    static void describe(V& v, S& s) {
+      using namespace schema;
+      v.key(s.settle, {.name = "settle",
+                       .origin = kFromDemix,
+                       .doc = "let the placed particles settle under gravity before t = 0, bodies "
+                              "at rest at their t = 0 position"});
+      const bool used = s.settle;
+      v.key(s.min_time, {.name = "min_time",
+                         .unit = "s",
+                         .bounds = kNonNegative,
+                         .used = used,
+                         .origin = kFromDemix,
+                         .doc = "of settling at least"});
+      v.key(s.max_time, {.name = "max_time",
+                         .unit = "s",
+                         .bounds = kPositive,
+                         .used = used,
+                         .origin = kFromDemix,
+                         .doc = "at most (if the bed is not at rest by then, the run goes on and "
+                                "says so); ≥ `min_time`"});
+      v.rule(s.max_time >= s.min_time, "max_time", "must be >= min_time");
+      v.key(s.kinetic_energy,
+            {.name = "kinetic_energy",
+             .unit = "J",
+             .bounds = kPositive,
+             .used = used,
+             .origin = kFromDemix,
+             .doc = "per particle: the bed is at rest when the mean kinetic energy falls below "
+                    "this (checked every `check_interval` after `min_time`)"});
+      v.key(s.check_interval, {.name = "check_interval",
+                               .unit = "s",
+                               .bounds = kPositive,
+                               .used = used,
+                               .origin = kFromDemix,
+                               .doc = "between checks"});
+    }
   } preparation;
 
   struct Analysis {
     double averaging_radius = 0.03;  ///< R_V of Eq. 4, m
-    double field_cell = 0.01;        ///< velocity-field grid cell, m
+    double field_cell = 0.01;        ///< m
     int histogram_bins = 10;
     int trajectories = 3;
-    bool enabled = true;  ///< compute the paper's measures
+    bool enabled = true;
+
+    template <class V, class S>
+    static void describe(V& v, S& s) {
+      using namespace schema;
+      v.key(s.enabled, {.name = "enabled",
+                        .origin = kFromDemix,
+                        .doc = "compute Π, P_B, ⟨y⟩, H_PB, ⟨Y⟩, the velocity fields, trajectories "
+                               "and the radius histogram"});
+      const bool used = s.enabled;
+      v.key(s.averaging_radius,
+            {.name = "averaging_radius",
+             .unit = "m",
+             .bounds = kPositive,
+             .used = used,
+             .origin = kFromModel,
+             .doc = "R_V of Eq. 4, which sets the size of Π and P_B. The paper gives no R_V: "
+                    "MODEL.md takes twice the largest radius"});
+      v.key(s.field_cell, {.name = "field_cell",
+                           .unit = "m",
+                           .bounds = kPositive,
+                           .used = used,
+                           .origin = kFromModel,
+                           .doc = "cell of the time-averaged velocity fields"});
+      v.key(s.histogram_bins, {.name = "histogram_bins",
+                               .bounds = between(1, 100000, false, false),
+                               .used = used,
+                               .origin = kFromDemix,
+                               .doc = "bins of the radius histogram"});
+      v.key(s.trajectories,
+            {.name = "trajectories",
+             .bounds = between(0, 1000, false, false),
+             .used = used,
+             .origin = kFromPaper,
+             .doc = "particles whose paths are recorded (chosen with `simulation.seed`), at most "
+                    "the number of particles"});
+    }
   } analysis;
 
   struct Output {
-    std::string dir = "out/run";    ///< resolved path
-    double sample_interval = 0.05;  ///< s
-    std::vector<double> snapshots;  ///< times (s) of particles_t<time>.csv
-    double vtk_interval = 0.0;      ///< s between ParaView files (vtk/, paraview.pvd); 0 = none
-    /// Simulated s between checkpoints (checkpoint.bin, for `demix resume`);
-    /// 0 = none at intervals (still at the start of each phase and on a signal).
-    double checkpoint_interval = 10.0;
+    std::string dir = "out/run";        ///< resolved path
+    double sample_interval = 0.05;      ///< s
+    std::vector<double> snapshots;      ///< s
+    double vtk_interval = 0.0;          ///< s; 0 = none
+    double checkpoint_interval = 10.0;  ///< simulated s; 0 = none at intervals
+
+    template <class V, class S>
+    static void describe(V& v, S& s) {
+      using namespace schema;
+      v.path(s.dir, {.name = "dir",
+                     .origin = kFromDemix,
+                     .doc = "the run folder (`demix run --out` replaces it)"});
+      v.rule(!s.dir.empty(), "dir", "must not be empty");
+      v.key(s.sample_interval, {.name = "sample_interval",
+                                .unit = "s",
+                                .bounds = kPositive,
+                                .origin = kFromModel,
+                                .doc = "between samples (time series and measures)"});
+      v.key(s.snapshots, {.name = "snapshots",
+                          .unit = "s",
+                          .origin = kFromDemix,
+                          .doc = "times at which to write `particles_t<time>.csv`"});
+      bool non_negative = true;
+      for (double t : s.snapshots)
+        non_negative = non_negative && t >= 0;
+      v.rule(non_negative, "snapshots", "times must be >= 0");
+      v.key(s.vtk_interval,
+            {.name = "vtk_interval",
+             .unit = "s",
+             .bounds = kNonNegative,
+             .origin = kFromDemix,
+             .doc = "between ParaView files, 0 = none: `vtk/particles_<k>.vtu` (radius, id, "
+                    "velocity, angular velocity, force), `vtk/bodies_<k>.vtp` (the bodies' "
+                    "rectangles) and the collection `paraview.pvd`, from t = 0 of the "
+                    "production run"});
+      v.key(s.checkpoint_interval,
+            {.name = "checkpoint_interval",
+             .unit = "s",
+             .bounds = kNonNegative,
+             .origin = kFromDemix,
+             .doc = "simulated time between checkpoints (`checkpoint.bin` in the run folder); "
+                    "0: none at intervals (see below)"});
+    }
   } output;
+
+  /// Every section, in the order they are read and echoed.
+  template <class V, class S>
+  static void describe(V& v, S& sc) {
+    using namespace schema;
+    v.table({.name = "simulation"}, [&](auto& t) { Simulation::describe(t, sc.simulation); });
+    v.table({.name = "domain"}, [&](auto& t) { Domain::describe(t, sc.domain); });
+    v.table({.name = "contact"}, [&](auto& t) { Contact::describe(t, sc.contact); });
+    v.table({.name = "material"},
+            [&](auto& t) { Material::describe(t, sc.material, sc.contact.law); });
+    v.table({.name = "neighbor"}, [&](auto& t) { Neighbor::describe(t, sc.neighbor); });
+    v.table({.name = "particles"}, [&](auto& t) { ParticleSource::describe(t, sc.particles); });
+    v.tables(sc.bodies,
+             TableArray{.key = Key{.name = "body", .doc = "a rigid body"},
+                        .not_array = "must be an array of tables: write [[body]]",
+                        .not_table = "must be a table"},
+             [&](auto& t, auto& b, std::size_t k) { describe_body(t, b, k, sc.bodies); });
+    v.table({.name = "preparation"}, [&](auto& t) { Preparation::describe(t, sc.preparation); });
+    v.table({.name = "analysis"}, [&](auto& t) { Analysis::describe(t, sc.analysis); });
+    v.table({.name = "output"}, [&](auto& t) { Output::describe(t, sc.output); });
+  }
 };
 
 /// Largest (damping rate x dt) at which a packed bed stays at rest with each
@@ -112,39 +515,14 @@ struct Scenario {
 inline constexpr double kGearDampingLimit = 0.04;
 inline constexpr double kVerletDampingLimit = 0.5;
 
-/// One derived parameter of the contact law, for validate and summary.json.
-struct LawValue {
-  std::string name;  ///< e.g. "k_n"
-  double value = 0;
-  std::string unit;  ///< e.g. "N/m"; "" if dimensionless
-};
+using contact::LawValue;
 
-/// Values derived from a scenario: what the run will actually use.
-struct Derived {
-  contact::ContactLaw law;           ///< the law with its derived parameters (make_law returns it)
-  std::vector<LawValue> law_values;  ///< the law's parameters, named, with units
-  // The law's main coefficients, by model:
-  //   paper:         k_n, k_t in Pa; gamma_n, gamma_t in 1/s
-  //   hooke:         k_n, k_t in N/m; gamma_n, gamma_t in 1/s
-  //   hertz_mindlin: k_n = E*, k_t = G* of a pair, in Pa; gamma_n = zeta_n and
-  //                  gamma_t = kappa zeta_n, dimensionless damping ratios
-  double k_n = 0, k_t = 0;
-  double gamma_n = 0, gamma_t = 0;
-  double restitution = 0;       ///< e of the reference pair
-  double reference_radius = 0;  ///< radius of the reference (mean-sized) pair, m
-  double contact_time = 0;  ///< shortest contact duration t_c, s (hertz: at the reference speed)
-  /// The time the step must resolve (t_c, or the Rayleigh time t_R for
-  /// hertz_mindlin without contact.impact_velocity), s; "auto" takes
-  /// time_scale / auto_steps, and a dt above time_scale / min_steps is refused.
-  double time_scale = 0;
-  double auto_steps = 20, min_steps = 10;
-  std::string time_scale_name = "t_c";  ///< as printed: "t_c" or "t_R"
-  std::string time_scale_what;          ///< e.g. "the shortest contact, of two 0.005 m spheres"
-  double impact_velocity = 0;           ///< hertz: the normal speed of the reference collision, m/s
-  /// Fastest damping rate of a contact, 1/s: paper and hooke max(gamma_n,
-  /// 3.5 gamma_t); hertz_mindlin max(1, 3.5 kappa) c_n / m* at the largest
-  /// overlap of the reference collision.
-  double damping_rate = 0;
+/// Values derived from a scenario: what the run will actually use. Those of
+/// the contact law (its parameters, restitution, time scale, damping rate:
+/// contact::LawDerived) come from the law's set-up; every field has one unit.
+struct Derived : contact::LawDerived {
+  contact::ContactLaw law;                ///< the law with its derived parameters
+  double reference_radius = 0;            ///< radius of the reference (mean-sized) pair, m
   double damping_limit = 0;               ///< largest damping_rate x dt the integrator takes
   double dt = 0;                          ///< s
   std::uint64_t steps = 0;                ///< production steps

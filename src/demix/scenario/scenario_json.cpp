@@ -1,131 +1,96 @@
 #include "demix/scenario/scenario_json.hpp"
 
+#include <fmt/format.h>
+
 namespace demix {
 
 namespace {
-Json numbers(const std::vector<double>& v) {
-  Json a = Json::array();
-  for (double x : v)
-    a.push_back(x);
-  return a;
-}
+
+using schema::Key;
+
+/// Writes the keys a description shows it, under the section being written.
+class Echo : public schema::IgnoreChecks {
+ public:
+  explicit Echo(Json& out) : out_(&out) {}
+
+  void key(const double& f, const Key& k) { put(k, f); }
+  void key(const std::optional<double>& f, const Key& k) {
+    if (f) put(k, *f);
+  }
+  void key(const std::int64_t& f, const Key& k) { put(k, f); }
+  void key(const int& f, const Key& k) { put(k, f); }
+  void key(const std::uint64_t& f, const Key& k) { put(k, f); }
+  void key(const bool& f, const Key& k) { put(k, f); }
+  void key(const std::string& f, const Key& k) { put(k, f); }
+  void key(const Vec3& f, const Key& k) { put(k, f); }
+  void key(const std::vector<double>& f, const Key& k) {
+    Json a = Json::array();
+    for (double x : f)
+      a.push_back(x);
+    put(k, std::move(a));
+  }
+  void path(const std::string& f, const Key& k) { put(k, f); }
+  template <class E, class Options>
+  void choice(const E& f, const Key& k, const Options& options) {
+    for (const auto& o : options)
+      if (o.value == f) put(k, std::string(o.name));
+  }
+  void number_or_auto(const std::optional<double>& f, const Key& k) {
+    put(k, f ? Json(*f) : Json("auto"));
+  }
+  void faces(const std::array<bool, 6>& f, const Key& k) {
+    static constexpr const char* kFaces[6] = {"x-", "x+", "y-", "y+", "z-", "z+"};
+    Json a = Json::array();
+    for (std::size_t i = 0; i < 6; ++i)
+      if (f[i]) a.push_back(kFaces[i]);
+    put(k, std::move(a));
+  }
+  template <class F>
+  void table(const Key& k, F&& describe) {
+    if (!k.used) return;
+    Json sub = Json::object();
+    Echo e(sub);
+    describe(e);
+    put(k, std::move(sub));
+  }
+  template <class T, class F>
+  void tables(const std::vector<T>& items, const schema::TableArray& a, F&& describe) {
+    if (!a.key.used) return;
+    Json arr = Json::array();
+    for (std::size_t k = 0; k < items.size(); ++k) {
+      Json sub = Json::object();
+      Echo e(sub);
+      describe(e, items[k], k);
+      arr.push_back(std::move(sub));
+    }
+    if (!items.empty() || a.key.required) put(a.key, std::move(arr));
+  }
+  void law(const contact::LawSettings& law, const Key& k) { put(k, contact::law_name(law)); }
+  void law_keys(const contact::LawSettings& law, std::string_view section) {
+    section_ = section;
+    std::visit([&](const auto& s) { std::decay_t<decltype(s)>::describe(*this, s); }, law);
+    section_ = {};
+  }
+  template <class F>
+  void section(std::string_view name, F&& describe) {
+    if (name == section_) describe(*this);
+  }
+
+ private:
+  void put(const Key& k, Json value) {
+    if (k.used) (*out_)[std::string(k.name)] = std::move(value);
+  }
+
+  Json* out_;
+  std::string_view section_;
+};
+
 }  // namespace
 
 Json scenario_json(const Scenario& sc) {
   Json j = Json::object();
-  j["file"] = sc.file;
-  {
-    Json& s = j["simulation"];
-    s["duration"] = sc.simulation.duration;
-    s["dt"] = sc.simulation.dt ? Json(*sc.simulation.dt) : Json("auto");
-    s["force_dt"] = sc.simulation.force_dt;
-    s["max_overlap"] = sc.simulation.max_overlap;
-    s["integrator"] = sc.simulation.integrator == IntegratorKind::kGear6 ? "gear6" : "verlet";
-    s["seed"] = sc.simulation.seed;
-    s["gravity"] = sc.simulation.gravity;
-  }
-  {
-    Json& s = j["domain"];
-    s["size"] = sc.domain.size;
-    Json walls = Json::array();
-    static constexpr const char* kFaces[6] = {"x-", "x+", "y-", "y+", "z-", "z+"};
-    for (int f = 0; f < 6; ++f)
-      if (sc.domain.walls[f]) walls.push_back(kFaces[f]);
-    s["walls"] = walls;
-  }
-  {
-    Json& s = j["material"];
-    const auto& m = sc.material;
-    s["density"] = m.density;
-    s["youngs_modulus"] = m.youngs_modulus;
-    s["poisson_ratio"] = m.poisson_ratio;
-    s["friction"] = m.friction;
-    s["restitution"] = m.restitution ? Json(*m.restitution) : Json();
-    s["gamma_n"] = m.gamma_n ? Json(*m.gamma_n) : Json();
-    s["gamma_t"] = m.gamma_t ? Json(*m.gamma_t) : Json();
-  }
-  {
-    Json& s = j["contact"];
-    const auto& c = sc.contact;
-    s["model"] = c.model;
-    if (c.model == "hertz_mindlin") {
-      s["impact_velocity"] = c.impact_velocity ? Json(*c.impact_velocity) : Json();
-      s["tangential_damping"] = c.tangential_damping;
-    } else if (c.model == "hooke") {
-      s["k_n"] = c.k_n;
-      s["k_t"] = c.k_t;
-      s["gamma_n"] = c.gamma_n;
-      s["gamma_t"] = c.gamma_t;
-    }
-  }
-  j["neighbor"]["skin"] = sc.neighbor.skin;
-  {
-    Json& s = j["particles"];
-    const auto& p = sc.particles;
-    if (p.file.empty()) {
-      s["count"] = p.count;
-      s["distribution"] = p.distribution;
-      s["radius_min"] = p.radius_min;
-      s["radius_max"] = p.radius_max;
-    } else {
-      s["file"] = p.file;
-    }
-  }
-  {
-    Json bodies = Json::array();
-    for (const Body& b : sc.bodies) {
-      Json jb = Json::object();
-      jb["name"] = b.name;
-      Json rects = Json::array();
-      for (const Rectangle& r : b.rectangles) {
-        Json jr = Json::object();
-        jr["origin"] = r.origin;
-        jr["u"] = r.u;
-        jr["v"] = r.v;
-        rects.push_back(jr);
-      }
-      jb["rectangles"] = rects;
-      Json& m = jb["motion"];
-      m["type"] = Motion::type_name(b.motion.type);
-      if (b.motion.type != Motion::Type::kStatic) m["direction"] = b.motion.direction;
-      if (b.motion.type == Motion::Type::kTriangle) {
-        m["speed"] = b.motion.speed;
-        m["travel"] = b.motion.travel;
-      } else if (b.motion.type == Motion::Type::kSine) {
-        m["amplitude"] = b.motion.amplitude;
-        m["frequency"] = b.motion.frequency;
-        m["phase"] = b.motion.phase;
-      }
-      bodies.push_back(jb);
-    }
-    j["bodies"] = bodies;
-  }
-  {
-    Json& s = j["preparation"];
-    const auto& p = sc.preparation;
-    s["settle"] = p.settle;
-    s["min_time"] = p.min_time;
-    s["max_time"] = p.max_time;
-    s["kinetic_energy"] = p.kinetic_energy;
-    s["check_interval"] = p.check_interval;
-  }
-  {
-    Json& s = j["analysis"];
-    const auto& a = sc.analysis;
-    s["enabled"] = a.enabled;
-    s["averaging_radius"] = a.averaging_radius;
-    s["field_cell"] = a.field_cell;
-    s["histogram_bins"] = a.histogram_bins;
-    s["trajectories"] = a.trajectories;
-  }
-  {
-    Json& s = j["output"];
-    s["dir"] = sc.output.dir;
-    s["sample_interval"] = sc.output.sample_interval;
-    s["snapshots"] = numbers(sc.output.snapshots);
-    s["vtk_interval"] = sc.output.vtk_interval;
-    s["checkpoint_interval"] = sc.output.checkpoint_interval;
-  }
+  Echo e(j);
+  Scenario::describe(e, sc);
   return j;
 }
 
@@ -135,10 +100,6 @@ Json derived_json(const Derived& d) {
   j["dt"] = d.dt;
   j["steps"] = d.steps;
   j["sample_every"] = d.sample_every;
-  j["k_n"] = d.k_n;
-  j["k_t"] = d.k_t;
-  j["gamma_n"] = d.gamma_n;
-  j["gamma_t"] = d.gamma_t;
   j["restitution"] = d.restitution;
   j["damping_rate"] = d.damping_rate;
   j["damping_limit"] = d.damping_limit;
@@ -151,6 +112,10 @@ Json derived_json(const Derived& d) {
   law["model"] = contact::law_name(d.law);
   for (const LawValue& v : d.law_values)
     law[v.name] = v.value;
+  Json& units = j["law_units"];
+  units = Json::object();
+  for (const LawValue& v : d.law_values)
+    units[v.name] = v.unit;
   j["time_scale"] = d.time_scale;
   j["time_scale_name"] = d.time_scale_name;
   j["time_scale_auto_steps"] = d.auto_steps;

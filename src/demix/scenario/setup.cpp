@@ -10,7 +10,6 @@
 #include "demix/core/error.hpp"
 #include "demix/core/rng.hpp"
 #include "demix/io/particle_csv.hpp"
-#include "demix/scenario/law_setup.hpp"
 
 namespace demix {
 
@@ -54,88 +53,116 @@ Aabb body_box(const Body& b) {
   return box;
 }
 
-/// Random sequential placement without overlap, with a hash grid of cells.
-Particles place_random(const Scenario& sc) {
+/// The radii of a distribution, drawn in id order (seeded).
+std::vector<double> draw_radii(const Scenario& sc) {
   const auto& ps = sc.particles;
-  const Vec3 L = sc.domain.size;
-  const std::size_t n = std::size_t(ps.count);
-  Rng radius_rng(sc.simulation.seed), position_rng(sc.simulation.seed ^ 0x5bd1e9955bd1e995ULL);
-
-  std::vector<double> radii(n);
+  Rng rng(sc.simulation.seed);
+  std::vector<double> radii(std::size_t(ps.count));
   for (double& r : radii)
-    r = ps.radius_min == ps.radius_max ? ps.radius_min
-                                       : radius_rng.uniform(ps.radius_min, ps.radius_max);
+    r = ps.radius_min == ps.radius_max ? ps.radius_min : rng.uniform(ps.radius_min, ps.radius_max);
+  const Vec3 L = sc.domain.size;
   if (2.0 * ps.radius_max > std::min(L.x, L.z))
     throw InputError(
         fmt::format("{}: particles.radius: the largest sphere ({} m) does not fit in the box",
                     sc.file, ps.radius_max));
+  return radii;
+}
 
-  // Height to place in: enough for a loose random packing (solid fraction
-  // 0.25, well below random sequential addition's limit), at least the box.
+/// Height to place in: enough for a loose random packing (solid fraction
+/// 0.25, well below random sequential addition's limit), at least the box;
+/// the box's height if its top is closed.
+double placement_top(const Scenario& sc, const std::vector<double>& radii) {
+  const Vec3 L = sc.domain.size;
+  if (sc.domain.walls[3]) return L.y;
   double solid = 0.0;
   for (double r : radii)
     solid += 4.0 / 3.0 * std::numbers::pi * r * r * r;
-  double top = std::max(L.y, solid / (0.25 * L.x * L.z) + 2.0 * ps.radius_max);
-  const bool closed_top = sc.domain.walls[3];
-  if (closed_top) top = L.y;
+  return std::max(L.y, solid / (0.25 * L.x * L.z) + 2.0 * sc.particles.radius_max);
+}
 
-  std::vector<Aabb> bodies;
-  for (const Body& b : sc.bodies)
-    bodies.push_back(body_box(b));
+/// The spheres placed so far, in a hash grid of cells of the largest
+/// diameter, and the bodies' bounding boxes they must stay out of.
+class PlacementGrid {
+ public:
+  PlacementGrid(const Scenario& sc, const std::vector<double>& radii)
+      : radii_(radii), cell_(2.0 * sc.particles.radius_max) {
+    for (const Body& b : sc.bodies)
+      bodies_.push_back(body_box(b));
+    positions.reserve(radii.size());
+  }
 
-  const double cell = 2.0 * ps.radius_max;
-  auto key = [&](int cx, int cy, int cz) {
-    return (std::int64_t(cx) * 1000003 + cy) * 1000003 + cz;
-  };
-  std::unordered_map<std::int64_t, std::vector<std::uint32_t>> grid;
-  std::vector<Vec3> pos;
-  pos.reserve(n);
-
-  auto fits = [&](const Vec3& c, double r) {
-    for (const Aabb& b : bodies)
+  /// Whether a sphere of radius r at c overlaps no body and no placed sphere.
+  bool fits(const Vec3& c, double r) const {
+    for (const Aabb& b : bodies_)
       if (b.overlaps_sphere(c, r)) return false;
-    const int cx = int(std::floor(c.x / cell)), cy = int(std::floor(c.y / cell)),
-              cz = int(std::floor(c.z / cell));
+    const int cx = cell(c.x), cy = cell(c.y), cz = cell(c.z);
     for (int a = cx - 1; a <= cx + 1; ++a)
       for (int b = cy - 1; b <= cy + 1; ++b)
         for (int d = cz - 1; d <= cz + 1; ++d) {
-          auto it = grid.find(key(a, b, d));
-          if (it == grid.end()) continue;
+          auto it = grid_.find(key(a, b, d));
+          if (it == grid_.end()) continue;
           for (std::uint32_t j : it->second) {
-            const double rs = r + radii[j];
-            if (norm2(c - pos[j]) < rs * rs) return false;
+            const double rs = r + radii_[j];
+            if (norm2(c - positions[j]) < rs * rs) return false;
           }
         }
     return true;
-  };
-
-  for (std::size_t i = 0; i < n; ++i) {
-    const double r = radii[i];
-    int attempts = 0;
-    for (;;) {
-      const Vec3 c{position_rng.uniform(r, L.x - r), position_rng.uniform(r, top - r),
-                   position_rng.uniform(r, L.z - r)};
-      if (fits(c, r)) {
-        pos.push_back(c);
-        grid[key(int(std::floor(c.x / cell)), int(std::floor(c.y / cell)),
-                 int(std::floor(c.z / cell)))]
-            .push_back(std::uint32_t(i));
-        break;
-      }
-      if (++attempts == 2000) {
-        if (closed_top)
-          throw InputError(fmt::format(
-              "{}: particles.count: cannot place {} particles in the closed box (placed {}); "
-              "open the top (remove \"y+\" from domain.walls) or enlarge domain.size",
-              sc.file, n, i));
-        top *= 1.1;  // the loose particles need more room: grow the column
-        attempts = 0;
-      }
-    }
   }
+
+  /// Places the next sphere (in id order) at c.
+  void add(const Vec3& c) {
+    grid_[key(cell(c.x), cell(c.y), cell(c.z))].push_back(std::uint32_t(positions.size()));
+    positions.push_back(c);
+  }
+
+  std::vector<Vec3> positions;  ///< m, in id order
+
+ private:
+  int cell(double x) const { return int(std::floor(x / cell_)); }
+  static std::int64_t key(int cx, int cy, int cz) {
+    return (std::int64_t(cx) * 1000003 + cy) * 1000003 + cz;
+  }
+
+  const std::vector<double>& radii_;
+  double cell_;
+  std::vector<Aabb> bodies_;
+  std::unordered_map<std::int64_t, std::vector<std::uint32_t>> grid_;
+};
+
+/// Places sphere i of radius r at the first random position that fits. After
+/// 2000 misses the column grows by 10 % (an open top: the loose particles
+/// need more room); a closed box that cannot hold them is refused.
+void place_one(const Scenario& sc, PlacementGrid& grid, std::size_t i, double r, Rng& rng,
+               double& top) {
+  const Vec3 L = sc.domain.size;
+  for (int attempts = 0;;) {
+    const Vec3 c{rng.uniform(r, L.x - r), rng.uniform(r, top - r), rng.uniform(r, L.z - r)};
+    if (grid.fits(c, r)) {
+      grid.add(c);
+      return;
+    }
+    if (++attempts < 2000) continue;
+    if (sc.domain.walls[3])
+      throw InputError(fmt::format(
+          "{}: particles.count: cannot place {} particles in the closed box (placed {}); "
+          "open the top (remove \"y+\" from domain.walls) or enlarge domain.size",
+          sc.file, sc.particles.count, i));
+    top *= 1.1;
+    attempts = 0;
+  }
+}
+
+/// Random sequential placement without overlap.
+Particles place_random(const Scenario& sc) {
+  const std::vector<double> radii = draw_radii(sc);
+  double top = placement_top(sc, radii);
+  PlacementGrid grid(sc, radii);
+  Rng rng(sc.simulation.seed ^ 0x5bd1e9955bd1e995ULL);
+  for (std::size_t i = 0; i < radii.size(); ++i)
+    place_one(sc, grid, i, radii[i], rng, top);
   Particles p;
-  for (std::size_t i = 0; i < n; ++i)
-    p.add(std::int64_t(i + 1), radii[i], sc.material.density, pos[i]);
+  for (std::size_t i = 0; i < radii.size(); ++i)
+    p.add(std::int64_t(i + 1), radii[i], sc.material.density, grid.positions[i]);
   return p;
 }
 
@@ -229,13 +256,15 @@ Particles make_particles(const Scenario& sc) {
   return p;
 }
 
-Derived derive(const Scenario& sc, const Particles& p) {
-  Derived d;
+namespace {
+
+/// The particles' size range, and the reference (mean-sized) pair for the
+/// restitution: the middle of the size range of a distribution, or the mean
+/// radius of a given packing.
+void measure_sizes(const Scenario& sc, const Particles& p, Derived& d) {
   d.particle_count = p.size();
   d.radius_min = *std::min_element(p.radius.begin(), p.radius.end());
   d.radius_max = *std::max_element(p.radius.begin(), p.radius.end());
-  // The reference (mean-sized) pair for the restitution: the middle of the
-  // size range of a distribution, or the mean radius of a given packing.
   if (sc.particles.file.empty()) {
     d.reference_radius = 0.5 * (sc.particles.radius_min + sc.particles.radius_max);
   } else {
@@ -244,9 +273,22 @@ Derived derive(const Scenario& sc, const Particles& p) {
       sum += r;
     d.reference_radius = sum / double(p.size());
   }
-  // The contact law: its parameters, restitution, time scale and damping.
-  derive_law(sc, d);
+}
 
+/// The contact law with its parameters, restitution, time scale and damping
+/// rate (the law's own set-up, contact/laws.hpp).
+void set_up_contact_law(const Scenario& sc, Derived& d) {
+  const contact::LawContext context{.file = sc.file,
+                                    .density = sc.material.density,
+                                    .friction = sc.material.friction,
+                                    .radius_min = d.radius_min,
+                                    .reference_radius = d.reference_radius};
+  d.law = contact::set_up_law(sc.contact.law, context, d);
+}
+
+/// The time step: the scenario's, refused if it is too large for the damping
+/// or the time scale (unless forced), or "auto".
+void choose_dt(const Scenario& sc, Derived& d) {
   // Damping is a velocity-dependent force, integrated explicitly: the
   // largest damping rate of a contact times dt must stay inside the
   // integrator's stability region, with a margin for the several contacts of
@@ -254,35 +296,39 @@ Derived derive(const Scenario& sc, const Particles& p) {
   const bool gear = sc.simulation.integrator == IntegratorKind::kGear6;
   d.damping_limit = gear ? kGearDampingLimit : kVerletDampingLimit;
   const double stable_dt = d.damping_rate > 0 ? d.damping_limit / d.damping_rate : INFINITY;
-
-  if (sc.simulation.dt) {
-    d.dt = *sc.simulation.dt;
-    if (d.dt > stable_dt && !sc.simulation.force_dt)
-      throw InputError(fmt::format(
-          "{}: simulation.dt: {:.4g} s is too large for the damping: the fastest damping rate of a "
-          "contact is {:.4g} 1/s (its normal damping, or 3.5 times its tangential one: "
-          "docs/contact-laws.md), and {} is stable in a packed bed only for rate x dt <= {:g}, "
-          "i.e. dt <= {:.4g} s. Use dt = \"auto\", {}, or set simulation.force_dt = true",
-          sc.file, d.dt, d.damping_rate, gear ? "gear6" : "verlet", d.damping_limit, stable_dt,
-          damping_remedy(sc)));
-    const double coarsest = d.time_scale / d.min_steps;
-    if (d.dt > coarsest && !sc.simulation.force_dt)
-      throw InputError(fmt::format(
-          "{}: simulation.dt: {:.4g} s is above {}/{:g} = {:.4g} s ({} = {:.4g} s, {}): a "
-          "collision would take too few steps and be resolved wrongly. Use dt = \"auto\" "
-          "({}/{:g}) or set simulation.force_dt = true",
-          sc.file, d.dt, d.time_scale_name, d.min_steps, coarsest, d.time_scale_name, d.time_scale,
-          d.time_scale_what, d.time_scale_name, d.auto_steps));
-  } else {
+  if (!sc.simulation.dt) {
     // time_scale / auto_steps (t_c / 20), rounded down so that the sample
     // interval is a whole number of steps: samples then fall on multiples of
     // the interval (the bar's period of 20 s is exactly 400 samples of
     // 0.05 s). Smaller if the damping needs it.
     const double interval = sc.output.sample_interval;
     d.dt = interval / std::ceil(interval / std::min(d.time_scale / d.auto_steps, stable_dt) - 1e-9);
+    return;
   }
-  // Numbers out of range (a radius or a stiffness so extreme that the time
-  // scale underflows, a dt of 1e-300 s) stop here, not as a run of 1e300 steps.
+  d.dt = *sc.simulation.dt;
+  if (sc.simulation.force_dt) return;
+  if (d.dt > stable_dt)
+    throw InputError(fmt::format(
+        "{}: simulation.dt: {:.4g} s is too large for the damping: the fastest damping rate of a "
+        "contact is {:.4g} 1/s (its normal damping, or 3.5 times its tangential one: "
+        "docs/contact-laws.md), and {} is stable in a packed bed only for rate x dt <= {:g}, "
+        "i.e. dt <= {:.4g} s. Use dt = \"auto\", {}, or set simulation.force_dt = true",
+        sc.file, d.dt, d.damping_rate, integrator_name(sc.simulation.integrator), d.damping_limit,
+        stable_dt, d.damping_remedy));
+  const double coarsest = d.time_scale / d.min_steps;
+  if (d.dt > coarsest)
+    throw InputError(fmt::format(
+        "{}: simulation.dt: {:.4g} s is above {}/{:g} = {:.4g} s ({} = {:.4g} s, {}): a "
+        "collision would take too few steps and be resolved wrongly. Use dt = \"auto\" "
+        "({}/{:g}) or set simulation.force_dt = true",
+        sc.file, d.dt, d.time_scale_name, d.min_steps, coarsest, d.time_scale_name, d.time_scale,
+        d.time_scale_what, d.time_scale_name, d.auto_steps));
+}
+
+/// The production steps and the steps between samples. Numbers out of range
+/// (a radius or a stiffness so extreme that the time scale underflows, a dt
+/// of 1e-300 s) stop here, not as a run of 1e300 steps.
+void count_steps(const Scenario& sc, Derived& d) {
   if (!(std::isfinite(d.damping_rate) && d.time_scale > 0.0 && std::isfinite(d.time_scale) &&
         d.dt > 0.0 && std::isfinite(d.dt)))
     throw InputError(fmt::format(
@@ -306,17 +352,20 @@ Derived derive(const Scenario& sc, const Particles& p) {
   d.steps = std::uint64_t(std::llround(sc.simulation.duration / d.dt));
   if (std::abs(double(d.steps) * d.dt - sc.simulation.duration) > 1e-9 * sc.simulation.duration)
     d.steps = std::uint64_t(std::ceil(sc.simulation.duration / d.dt));
+}
 
-  // Memory at its peak (the force pass; a list rebuild frees the force
-  // pass's buffers first and needs less), as measured by
-  // bench/demix_bench_scale: the particle fields (id, 4 doubles, 5 vectors,
-  // 8 Gear derivatives), the reference positions and cell sort of the lists
-  // (36 bytes), their row offsets (12), wall entries (about 16), and per pair
-  // entry 32 bytes of list (partner, spring, transpose) and 52 of force pass
-  // (reaction slot, slot index). A packed bed has 2.3 entries per particle
-  // without skin; the skin s adds the shell of width s around the mean
-  // radius: 2.3 (1 + s / 2 r)^3 (2.8 for the paper's 1 mm, 3.4 for 3 mm).
-  // The process itself takes about 5 MB.
+/// Memory at its peak (the force pass; a list rebuild frees the force
+/// pass's buffers first and needs less), as measured by
+/// bench/demix_bench_scale: the particle fields (id, 4 doubles, 5 vectors,
+/// 8 Gear derivatives), the reference positions and cell sort of the lists
+/// (36 bytes), their row offsets (12), wall entries (about 16), and per pair
+/// entry 32 bytes of list (partner, spring, transpose) and 52 of force pass
+/// (reaction slot, slot index). A packed bed has 2.3 entries per particle
+/// without skin; the skin s adds the shell of width s around the mean
+/// radius: 2.3 (1 + s / 2 r)^3 (2.8 for the paper's 1 mm, 3.4 for 3 mm).
+/// The process itself takes about 5 MB.
+void estimate_memory(const Scenario& sc, const Particles& p, Derived& d) {
+  const bool gear = sc.simulation.integrator == IntegratorKind::kGear6;
   double mean_r = 0.0;
   for (double r : p.radius)
     mean_r += r / double(p.size());
@@ -324,7 +373,44 @@ Derived derive(const Scenario& sc, const Particles& p) {
   const double fields = 8 + 4 * 8 + 5 * 24 + (gear ? 8 * 24 : 0);
   const double per_particle = fields + 36 + 12 + 16 + entries * (32 + 52);
   d.memory_bytes = std::size_t(double(p.size()) * per_particle) + (std::size_t(5) << 20);
+}
+
+/// What the paper's measures need of the scenario and its particles
+/// (analysis/), refused here so that validate refuses it as run would.
+void check_analysis(const Scenario& sc, const Particles& p) {
+  const auto& a = sc.analysis;
+  if (!a.enabled) return;
+  if (std::size_t(a.trajectories) > p.size())
+    throw InputError(
+        fmt::format("{}: analysis.trajectories: {} particles to track, but the scenario has {}",
+                    sc.file, a.trajectories, p.size()));
+  // The velocity fields' grid (VelocityFieldAccumulator): at most 1e6 cells
+  // along an axis of the box.
+  for (int k = 0; k < 3; ++k)
+    if (std::ceil(sc.domain.size[k] / a.field_cell - 1e-9) > 1e6)
+      throw InputError(fmt::format(
+          "{}: analysis.field_cell: {:g} m cuts the box ({:g} m along {}) into more than 1e6 "
+          "cells along an axis",
+          sc.file, a.field_cell, sc.domain.size[k], "xyz"[k]));
+}
+
+}  // namespace
+
+Derived derive(const Scenario& sc, const Particles& p) {
+  Derived d;
+  measure_sizes(sc, p, d);
+  set_up_contact_law(sc, d);
+  choose_dt(sc, d);
+  count_steps(sc, d);
+  estimate_memory(sc, p, d);
   return d;
+}
+
+Prepared prepare(const Scenario& sc) {
+  Prepared out{make_particles(sc), {}};
+  out.derived = derive(sc, out.particles);
+  check_analysis(sc, out.particles);
+  return out;
 }
 
 contact::ContactLaw make_law(const Scenario&, const Derived& d) {

@@ -18,9 +18,21 @@ std::vector<Plane> box_planes(const Scenario& sc);
 /// particle above 5 % of the (smaller) radius. Throws InputError.
 Particles make_particles(const Scenario& sc);
 
-/// Contact law, damping, contact time and time step for these particles.
-/// Throws InputError for a time step above t_c / 10 unless forced.
+/// Contact law, damping, contact time and time step for these particles, in
+/// named steps: the size range, the law's set-up, the time step (a given one
+/// checked against the damping and the time scale unless forced), the step
+/// counts, the memory estimate. Throws InputError.
 Derived derive(const Scenario& sc, const Particles& p);
+
+/// What `demix validate` and `demix run` both do before the first step: the
+/// particles, what they and the scenario resolve to, and the checks of what
+/// the run will need (the paper's measures among them), so that validate
+/// refuses whatever run would refuse at its start. Throws InputError.
+struct Prepared {
+  Particles particles;
+  Derived derived;
+};
+Prepared prepare(const Scenario& sc);
 
 /// The contact law the scenario names, with its derived parameters.
 contact::ContactLaw make_law(const Scenario& sc, const Derived& d);

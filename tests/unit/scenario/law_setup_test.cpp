@@ -75,8 +75,9 @@ TEST(LawKeys, ForeignKeysAreRefusedNamingTheirModel) {
 
 TEST(LawKeys, HookeDefaultsAreLammpsNulls) {
   const Scenario sc = read(kHooke);
-  EXPECT_DOUBLE_EQ(sc.contact.k_t, 2.0 / 7.0 * 5000.0);
-  EXPECT_DOUBLE_EQ(sc.contact.gamma_t, 0.5 * 795.776);
+  const auto& hooke = sc.contact.settings<contact::HookeLaw>();
+  EXPECT_DOUBLE_EQ(hooke.k_t, 2.0 / 7.0 * 5000.0);
+  EXPECT_DOUBLE_EQ(hooke.gamma_t, 0.5 * 795.776);
 }
 
 TEST(LawSetup, HookeContactTimeAndRestitution) {
@@ -157,7 +158,8 @@ TEST(LawSetup, PaperLawIsUnchanged) {
   const Derived d = derive(sc, two_sizes(sc.material.density));
   ASSERT_TRUE(std::holds_alternative<contact::PaperLaw>(d.law));
   EXPECT_NEAR(d.restitution, 0.5, 1e-12);
-  EXPECT_DOUBLE_EQ(d.gamma_t, 2.0 / 7.0 * d.gamma_n);
+  const auto& law = std::get<contact::PaperLaw>(d.law);
+  EXPECT_DOUBLE_EQ(law.params.gamma_t, 2.0 / 7.0 * law.params.gamma_n);
   EXPECT_EQ(d.time_scale, d.contact_time);
 }
 

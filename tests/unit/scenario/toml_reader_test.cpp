@@ -27,8 +27,9 @@ TEST(TomlReader, DefaultsAreThePapersModel) {
   EXPECT_EQ(sc.simulation.duration, 1.0);
   EXPECT_FALSE(sc.simulation.dt.has_value());
   EXPECT_EQ(sc.material.density, 700.0);
-  EXPECT_EQ(sc.material.youngs_modulus, 1.0e7);
-  EXPECT_EQ(sc.material.restitution.value(), 0.5);
+  const auto& paper = sc.contact.settings<contact::PaperLaw>();  // the default law
+  EXPECT_EQ(paper.youngs_modulus, 1.0e7);
+  EXPECT_EQ(paper.restitution.value(), 0.5);
   EXPECT_EQ(sc.particles.count, 1600);
   EXPECT_EQ(sc.domain.walls, (std::array<bool, 6>{true, true, true, false, true, true}));
   EXPECT_EQ(sc.output.dir, "/base/out/run");  // relative to the scenario's folder
@@ -96,6 +97,51 @@ TEST(TomlReader, ErrorsNameFileLineAndKey) {
   // An override that makes a value wrong is reported as coming from --set.
   EXPECT_EQ(error_of("[material]\nfriction = 0.5\n", {"material.friction=-2"}),
             "--set material.friction=-2: material.friction: must be >= 0, got -2");
+}
+
+/// The excerpt (the offending line and a caret) of the InputError.
+std::string excerpt_of(const std::string& text, const std::vector<std::string>& sets = {}) {
+  try {
+    read(text, sets);
+  } catch (const InputError& e) {
+    return e.excerpt();
+  }
+  return "no error";
+}
+
+TEST(TomlReader, ErrorsShowTheLineAndACaret) {
+  // A value: the caret under the value; an unknown key: under the key.
+  EXPECT_EQ(excerpt_of("[material]\ndensity = -1.0\n"), "    density = -1.0\n              ^\n");
+  EXPECT_EQ(excerpt_of("[output]\n  dirr = 1\n"), "      dirr = 1\n      ^\n");
+  // A syntax error: where toml++ stopped.
+  EXPECT_EQ(excerpt_of("[simulation\nduration = 1"), "    [simulation\n               ^\n");
+  // A missing key: its table's line.
+  EXPECT_EQ(excerpt_of("[contact]\nmodel = \"hooke\"\ngamma_n = 1.0\n"), "    [contact]\n    ^\n");
+  // A value from --set has no line of the file.
+  EXPECT_EQ(excerpt_of("[material]\nfriction = 0.5\n", {"material.friction=-2"}), "");
+}
+
+TEST(TomlReader, ValuesAreCheckedAgainstTheirBounds) {
+  EXPECT_EQ(error_of("[simulation]\nmax_overlap = 0.0\n"),
+            "test.toml:2: simulation.max_overlap: must be in (0, 2], got 0");
+  EXPECT_EQ(error_of("[analysis]\nhistogram_bins = 0\n"),
+            "test.toml:2: analysis.histogram_bins: must be in [1, 100000], got 0");
+  EXPECT_EQ(error_of("[simulation]\nseed = -3\n"),
+            "test.toml:2: simulation.seed: must be >= 0, got -3");
+  EXPECT_EQ(error_of("[particles]\ncount = 100000001\n"),
+            "test.toml:2: particles.count: is too large (limit 1e8)");
+  EXPECT_EQ(error_of("[[body]]\nname = \"\"\n"), "test.toml:2: body[0].name: must not be empty");
+}
+
+TEST(TomlReader, RadiusIsATableOrANumber) {
+  const Scenario equal = read("[particles]\nradius = 0.01\n");
+  EXPECT_EQ(equal.particles.radius_min, 0.01);
+  EXPECT_EQ(equal.particles.radius_max, 0.01);
+  const Scenario range = read("[particles]\nradius = { min = 0.002, max = 0.004 }\n");
+  EXPECT_EQ(range.particles.radius_min, 0.002);
+  EXPECT_EQ(range.particles.radius_max, 0.004);
+  EXPECT_EQ(error_of("[particles]\nradius = \"big\"\n"),
+            "test.toml:2: particles.radius: must be a table, got a string");
 }
 
 }  // namespace
