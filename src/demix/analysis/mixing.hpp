@@ -46,8 +46,8 @@ struct MixingResult {
 /// given size); it holds no state that a checkpoint needs.
 class MixingMeter {
  public:
-  /// r_v: the averaging radius R_V, m (> 0 and finite; the paper's default is
-  /// twice the largest radius, 0.03 m). Throws std::invalid_argument otherwise.
+  /// r_v: the averaging radius R_V, m (> 0 and finite; the paper gives none,
+  /// MODEL.md chose twice the largest radius, 0.03 m). Throws std::invalid_argument otherwise.
   explicit MixingMeter(double r_v);
 
   /// Π of particles at positions x with velocities v (same length). Throws

@@ -18,7 +18,7 @@
 
 namespace demix {
 
-/// Defaults are the paper's (docs/analysis.md, MODEL.md "Measures").
+/// Defaults: the paper's, or MODEL.md's where it gives none (R_V, the field cell).
 struct PaperAnalysisParams {
   Vec3 box{0.2, 0.4, 0.2};              ///< box [0, box.x] x [0, box.y] x [0, box.z], m
   double r_min = 0.005, r_max = 0.015;  ///< radius range of the study, m
