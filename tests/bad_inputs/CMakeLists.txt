@@ -17,3 +17,12 @@ foreach(match IN LISTS DEMIX_BAD_INPUT_NAMES)
                    ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/scratch ${name})
   set_tests_properties(bad_input.${name} PROPERTIES LABELS bad_input TIMEOUT 60)
 endforeach()
+
+# validate and run agree on every case above, on scenarios/ and on the good
+# scenarios of agreement/: both refuse (exit 2) or both accept.
+add_test(NAME bad_input.validate_agrees_with_run
+         COMMAND ${DEMIX_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_agreement.py
+                 $<TARGET_FILE:demix> ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/scenarios
+                 ${CMAKE_CURRENT_BINARY_DIR}/agreement_scratch)
+set_tests_properties(bad_input.validate_agrees_with_run PROPERTIES LABELS bad_input TIMEOUT 900
+                     ENVIRONMENT OMP_NUM_THREADS=1)

@@ -4,8 +4,10 @@
 usage: check_case.py DEMIX CASES_DIR SCRATCH_DIR NAME
 
 The case passes when demix exits with the expected code, its stderr holds the
-expected substring, the message is short (at most 3 lines) and nothing on
-stderr looks like a crash, an uncaught exception or a sanitizer report.
+expected substring (in which \\n stands for a line break: the line of the file
+and the caret under it), the message is short (at most 6 lines: the message, the
+offending line, the caret) and nothing on stderr looks like a crash, an
+uncaught exception or a sanitizer report.
 """
 import os
 import shlex
@@ -24,7 +26,7 @@ def row(cases_dir, name):
                 continue
             cols = [c.strip() for c in line.rstrip("\n").split(" | ")]
             if cols[0] == name:
-                return int(cols[1]), cols[2], cols[3]
+                return int(cols[1]), cols[2].replace("\\n", "\n"), cols[3]
     sys.exit(f"no case {name} in cases.txt")
 
 
@@ -44,8 +46,8 @@ def main():
         problems.append(f"exit code {p.returncode}, expected {code}")
     if message not in err:
         problems.append(f"message lacks: {message}")
-    if len(err.splitlines()) > 3:
-        problems.append(f"message of {len(err.splitlines())} lines (at most 3)")
+    if len(err.splitlines()) > 6:
+        problems.append(f"message of {len(err.splitlines())} lines (at most 6)")
     problems += [f"crash sign: {s}" for s in CRASH_SIGNS if s in err]
     print("$ " + " ".join(shlex.quote(a) for a in argv))
     print(f"exit {p.returncode}\nstderr:\n{err}")
