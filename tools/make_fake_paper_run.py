@@ -176,10 +176,11 @@ def write_summary(folder, mu, quick, duration, pb, body):
         "scenario": {
             "material": {"friction": mu, "density": 700.0},
             "domain": {"size": list(BOX)},
-            "particles": {"count": N, "radius_min": R_MIN, "radius_max": R_MAX},
+            "particles": {"count": N, "radius": {"distribution": "uniform", "min": R_MIN,
+                                                 "max": R_MAX}},
             "simulation": {"duration": duration},
             "output": {"sample_interval": SAMPLE},
-            "bodies": ([] if body == "bar" else [DECOY]) + [{
+            "body": ([] if body == "bar" else [DECOY]) + [{
                 "name": body,
                 "rectangles": [
                     {"origin": [BAR_FRONT, 0.0, 0.0], "u": [0.0, BAR_HEIGHT, 0.0],
