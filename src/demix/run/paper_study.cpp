@@ -65,6 +65,10 @@ pid_t spawn(const std::vector<std::string>& args, const std::string& log, bool a
   for (const auto& a : args)
     command += " " + a;
   command += "\n";
+  std::vector<char*> argv;  // made before the fork: the child only calls system functions
+  for (const auto& a : args)
+    argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
   const pid_t study = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) throw RunError(fmt::format("cannot start {}: fork failed", args[0]));
@@ -75,16 +79,13 @@ pid_t spawn(const std::vector<std::string>& args, const std::string& log, bool a
   const int in = ::open("/dev/null", O_RDONLY);
   if (in >= 0) ::dup2(in, STDIN_FILENO), ::close(in);
   const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | (append ? O_APPEND : O_TRUNC), 0644);
-  if (fd >= 0) {
-    ::dup2(fd, STDOUT_FILENO);
-    ::dup2(fd, STDERR_FILENO);
-    ::close(fd);
-    if (::write(STDOUT_FILENO, command.data(), command.size()) < 0) ::_exit(127);
-  }
-  std::vector<char*> argv;
-  for (const auto& a : args)
-    argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
+  // Without its log a run cannot report (and must not write to the terminal
+  // from outside its foreground group): it fails at once.
+  if (fd < 0) ::_exit(126);
+  ::dup2(fd, STDOUT_FILENO);
+  ::dup2(fd, STDERR_FILENO);
+  ::close(fd);
+  if (::write(STDOUT_FILENO, command.data(), command.size()) < 0) ::_exit(126);
   ::execv(argv[0], argv.data());
   std::perror("execv");
   ::_exit(127);
