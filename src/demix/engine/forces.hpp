@@ -6,6 +6,7 @@
 
 #include "demix/contact/laws.hpp"
 #include "demix/engine/force_workspace.hpp"
+#include "demix/geometry/mesh_contact.hpp"
 #include "demix/geometry/walls.hpp"
 #include "demix/integrate/range.hpp"
 #include "demix/neighbor/neighbor_list.hpp"
@@ -23,8 +24,18 @@ struct ForceStats {
   std::uint64_t contacts() const { return pair_contacts + wall_contacts; }
 };
 
-/// Walks the wall-list entries of particle i and says which are contacts:
-/// visit(k, hit, overlap, accepted) for every entry k of the row.
+/// The end of particle i's wall-element entries: its mesh entries (ids from
+/// WallSet::size() on) follow them.
+inline std::uint32_t wall_elements_end(std::uint32_t i, const WallList& wl, const WallSet& walls) {
+  std::uint32_t end = wl.row_start[i + 1];
+  while (end > wl.row_start[i] && wl.element[end - 1] >= walls.size())
+    --end;
+  return end;
+}
+
+/// Walks the wall-element entries of particle i (planes and rectangles) and
+/// says which are contacts: visit(k, hit, overlap, accepted) for every such
+/// entry k of the row.
 ///
 /// A group (one body, or one plane) may touch i on several of its rectangles;
 /// face contacts are all taken, while an edge or corner contact is taken only
@@ -36,7 +47,7 @@ void for_each_wall_entry(const Particles& p, std::uint32_t i, const WallList& wl
                          const WallSet& walls, Visit&& visit) {
   const double ri = p.radius[i];
   const Vec3 xi = p.x[i];
-  const std::uint32_t end = wl.row_start[i + 1];
+  const std::uint32_t end = wall_elements_end(i, wl, walls);
   // Each closest point is computed once; a group with more candidates than
   // the buffer holds (a body of many rectangles) computes them twice.
   constexpr std::uint32_t kBuffer = 8;
@@ -77,6 +88,71 @@ void for_each_wall_entry(const Particles& p, std::uint32_t i, const WallList& wl
       visit(k, hit, h, h > 0.0 && (face || (!has_face && k == deepest)));
     }
     e = g_end;
+  }
+}
+
+/// A contact of a particle with a mesh body, in the world frame.
+struct MeshWallContact {
+  Vec3 point;          ///< on the surface, m
+  Vec3 normal;         ///< unit, from the surface towards the centre
+  double overlap = 0;  ///< m (> 0)
+  Vec3 velocity;       ///< the body's velocity at the point, m/s
+};
+
+/// Buffers of for_each_mesh_contact, kept from step to step (one per thread).
+struct MeshRowScratch {
+  std::vector<std::uint32_t> local;  ///< one body's candidates, its own triangle numbers
+  std::vector<MeshContact> found;
+  MeshContactScratch contacts;
+};
+
+/// Walks the mesh entries of particle i (the contact regions of the mesh
+/// bodies near it, after its wall-element entries) and says which hold a
+/// contact: for each body, the contacts of mesh_contacts (geometry/
+/// mesh_contact.hpp) with the row's candidate triangles of that body, the
+/// particle's centre mapped into the body frame; visit(k, contact, true) for
+/// the entry k of each contact's region (the contact mapped back into the
+/// world, with the rigid-body velocity of its point), visit(k, {}, false) for
+/// the entries without one.
+template <class Visit>
+void for_each_mesh_contact(const Particles& p, std::uint32_t i, const WallList& wl,
+                           const WallSet& walls, MeshRowScratch& s, Visit&& visit) {
+  std::uint32_t c = wl.mesh_start[i];
+  const std::uint32_t c_end = wl.mesh_start[i + 1];
+  if (c == c_end) return;
+  std::uint32_t k = wall_elements_end(i, wl, walls);
+  const std::uint32_t k_end = wl.row_start[i + 1];
+  while (c < c_end) {
+    const int b = walls.body_of_triangle(wl.mesh_triangle[c]);
+    const TriangleMesh& mesh = *walls.mesh(b);
+    const std::uint32_t base = walls.triangle_base(b);
+    const std::uint32_t last = base + std::uint32_t(mesh.triangle_count());
+    s.local.clear();
+    for (; c < c_end && wl.mesh_triangle[c] < last; ++c)
+      s.local.push_back(wl.mesh_triangle[c] - base);
+    const Pose& pose = walls.body_pose(b);
+    s.found.clear();
+    mesh_contacts(mesh, pose.to_body(p.x[i]), p.radius[i], s.local, s.found, s.contacts);
+    // The body's entries and its contacts, both ascending by region.
+    const std::uint32_t key0 = walls.key_base(b);
+    const std::uint32_t key_end = key0 + std::uint32_t(mesh.key_count());
+    std::size_t f = 0;
+    for (; k < k_end && wl.element[k] < key_end; ++k) {
+      const std::uint32_t key = wl.element[k] - key0;
+      while (f < s.found.size() && s.found[f].key < key)
+        ++f;
+      if (f == s.found.size() || s.found[f].key != key) {
+        visit(k, MeshWallContact{}, false);
+        continue;
+      }
+      const MeshContact& mc = s.found[f++];
+      MeshWallContact w;
+      w.point = pose.to_world(mc.point);
+      w.normal = pose.direction_to_world(mc.normal);
+      w.overlap = mc.overlap;
+      w.velocity = walls.body_twist(b).at(w.point);
+      visit(k, w, true);
+    }
   }
 }
 

@@ -56,10 +56,13 @@ std::size_t NeighborSearch::memory_bytes() const {
   std::size_t b = bytes(pairs.row_start) + bytes(pairs.partner) + bytes(pairs.spring) +
                   bytes(entry_row_) + bytes(pairs.col_start) + bytes(pairs.col_entry) +
                   bytes(walls.row_start) + bytes(walls.element) + bytes(walls.spring) +
-                  bytes(x_ref_) + bytes(body_ref_) + bytes(cell_of_) + bytes(cell_start_) +
+                  bytes(walls.mesh_start) + bytes(walls.mesh_triangle) + bytes(x_ref_) +
+                  bytes(body_ref_) + bytes(angle_ref_) + bytes(cell_of_) + bytes(cell_start_) +
                   bytes(order_) + bytes(fill_);
   for (const auto& l : local_)
     b += bytes(l);
+  for (const MeshBins& m : mesh_bins_)
+    b += m.grid.memory_bytes();
   return b;
 }
 
@@ -94,8 +97,16 @@ bool NeighborSearch::needs_rebuild(double dp, const WallSet& wall_set) const {
   if (!built_ || !(dp < INFINITY)) return true;
   double db = 0.0;
   for (std::size_t b = 0; b < wall_set.bodies().size(); ++b)
-    db = std::max(db, norm(wall_set.body_offset(static_cast<int>(b)) - body_ref_[b]));
+    db = std::max(db, body_displacement(wall_set, int(b)));
   return 2.0 * dp > skin_ || dp + db > skin_;
+}
+
+double NeighborSearch::body_displacement(const WallSet& wall_set, int b) const {
+  const std::size_t k = std::size_t(b);
+  if (!wall_set.body_rotates(b)) return norm(wall_set.body_offset(b) - body_ref_[k]);
+  const BoundingBox& box = wall_set.body_box(b);
+  return max_pose_distance(wall_set.body_pose(b), wall_set.pose_at_angle(b, angle_ref_[k]), box.lo,
+                           box.hi);
 }
 
 namespace {
@@ -112,15 +123,6 @@ Vec3 old_pair_spring(const std::vector<std::uint32_t>& row_start,
     if (partner[e] > hi) break;  // rows are sorted
     return a < b ? spring[e] : -spring[e];
   }
-  return Vec3{};
-}
-
-/// The spring an old wall list holds for (old particle i, element el).
-Vec3 old_wall_spring(const std::vector<std::uint32_t>& row_start,
-                     const std::vector<std::uint32_t>& element, const std::vector<Vec3>& spring,
-                     std::uint32_t i, std::uint32_t el) {
-  for (std::uint32_t e = row_start[i]; e < row_start[i + 1]; ++e)
-    if (element[e] == el) return spring[e];
   return Vec3{};
 }
 
@@ -147,16 +149,20 @@ void NeighborSearch::rebuild(Particles& p, const WallSet& wall_set) {
     pairs.row_start.assign(1, 0);
     pairs.col_start.assign(1, 0);
     walls.row_start.assign(1, 0);
+    walls.mesh_start.assign(1, 0);
     built_ = true;
     return;
   }
   const Grid grid = sort_by_cell(p);
+  bin_meshes(wall_set, 1.0 / grid.inv_cell);
   build_rows(p, wall_set, grid, carry);
   build_transpose();
   // Memory: the old lists and the rows' buffers are needed only while
   // building (the peak of a rebuild is the old and the new lists together).
   old_ = {};
   for (auto& l : local_)
+    l = {};
+  for (auto& l : wall_local_)
     l = {};
   index_entry_rows();
   remember_reference(p, wall_set);
@@ -172,6 +178,8 @@ bool NeighborSearch::keep_old_lists(std::size_t n) {
   old_.wall_row.swap(walls.row_start);
   old_.element.swap(walls.element);
   old_.wall_spring.swap(walls.spring);
+  walls.mesh_start.clear();
+  walls.mesh_triangle.clear();
   return carry;
 }
 
@@ -229,62 +237,59 @@ void NeighborSearch::build_rows(const Particles& p, const WallSet& wall_set, con
   const std::uint32_t n = static_cast<std::uint32_t>(p.size());
   pairs.row_start.assign(n + 1, 0);
   walls.row_start.assign(n + 1, 0);
+  walls.mesh_start.assign(n + 1, 0);
   local_.resize(std::size_t(omp_get_max_threads()));
+  wall_local_.resize(std::size_t(omp_get_max_threads()));
 #pragma omp parallel
   {
     const int threads = omp_get_num_threads(), t = omp_get_thread_num();
     const auto [b, e] = share(n, t, threads);
     std::vector<std::uint32_t>& mine = local_[std::size_t(t)];
-    count_rows(p, wall_set, grid, b, e, mine);
+    WallRows& mine_walls = wall_local_[std::size_t(t)];
+    count_rows(p, wall_set, grid, b, e, mine, mine_walls);
 #pragma omp barrier
 #pragma omp single
     size_lists(n);
-    fill_rows(p, wall_set, carry, b, e, mine);
+    fill_rows(carry, b, e, mine, mine_walls);
   }
 }
 
 void NeighborSearch::count_rows(const Particles& p, const WallSet& wall_set, const Grid& grid,
-                                std::uint32_t b, std::uint32_t e,
-                                std::vector<std::uint32_t>& mine) {
+                                std::uint32_t b, std::uint32_t e, std::vector<std::uint32_t>& mine,
+                                WallRows& mine_walls) {
   mine.clear();
+  mine_walls.ids.clear();
+  mine_walls.triangles.clear();
   for (std::uint32_t i = b; i < e; ++i) {
     const std::size_t before = mine.size();
     for_each_candidate(p, grid, i, [&](std::uint32_t j) { mine.push_back(j); });
     pairs.row_start[i + 1] = std::uint32_t(mine.size() - before);
-    std::uint32_t w = 0;
-    for (std::uint32_t el = 0; el < wall_set.size(); ++el)
-      w += wall_set.closest(el, p.x[i]).distance < p.radius[i] + skin_;
-    walls.row_start[i + 1] = w;
+    const auto [entries, triangles] = list_wall_row(p, wall_set, i, mine_walls);
+    walls.row_start[i + 1] = entries;
+    walls.mesh_start[i + 1] = triangles;
   }
 }
 
 void NeighborSearch::size_lists(std::uint32_t n) {
   std::partial_sum(pairs.row_start.begin(), pairs.row_start.end(), pairs.row_start.begin());
   std::partial_sum(walls.row_start.begin(), walls.row_start.end(), walls.row_start.begin());
+  std::partial_sum(walls.mesh_start.begin(), walls.mesh_start.end(), walls.mesh_start.begin());
   pairs.partner.resize(pairs.row_start[n]);
   pairs.spring.resize(pairs.row_start[n]);
   walls.element.resize(walls.row_start[n]);
   walls.spring.resize(walls.row_start[n]);
+  walls.mesh_triangle.resize(walls.mesh_start[n]);
 }
 
-void NeighborSearch::fill_rows(const Particles& p, const WallSet& wall_set, bool carry,
-                               std::uint32_t b, std::uint32_t e,
-                               const std::vector<std::uint32_t>& mine) {
+void NeighborSearch::fill_rows(bool carry, std::uint32_t b, std::uint32_t e,
+                               const std::vector<std::uint32_t>& mine, const WallRows& mine_walls) {
   std::copy(mine.begin(), mine.end(), pairs.partner.begin() + pairs.row_start[b]);
-  for (std::uint32_t i = b; i < e; ++i) {
+  for (std::uint32_t i = b; i < e; ++i)
     for (std::uint32_t k = pairs.row_start[i]; k < pairs.row_start[i + 1]; ++k)
       pairs.spring[k] = carry ? old_pair_spring(old_.pair_row, old_.partner, old_.pair_spring,
                                                 order_[i], order_[pairs.partner[k]])
                               : Vec3{};
-    std::uint32_t k = walls.row_start[i];
-    for (std::uint32_t el = 0; el < wall_set.size(); ++el) {
-      if (wall_set.closest(el, p.x[i]).distance >= p.radius[i] + skin_) continue;
-      walls.element[k] = el;
-      walls.spring[k++] =
-          carry ? old_wall_spring(old_.wall_row, old_.element, old_.wall_spring, order_[i], el)
-                : Vec3{};
-    }
-  }
+  fill_wall_rows(carry, b, e, mine_walls);
 }
 
 void NeighborSearch::build_transpose() {
@@ -303,8 +308,11 @@ void NeighborSearch::build_transpose() {
 void NeighborSearch::remember_reference(const Particles& p, const WallSet& wall_set) {
   x_ref_ = p.x;
   body_ref_.resize(wall_set.bodies().size());
-  for (std::size_t b = 0; b < body_ref_.size(); ++b)
+  angle_ref_.resize(wall_set.bodies().size());
+  for (std::size_t b = 0; b < body_ref_.size(); ++b) {
     body_ref_[b] = wall_set.body_offset(int(b));
+    angle_ref_[b] = wall_set.body_angle(int(b));
+  }
   built_ = true;
 }
 

@@ -6,15 +6,23 @@
 //     skin, in CSR form, plus its transpose (for each j, the entries where it
 //     is the partner) so that forces can be gathered per particle in a fixed
 //     order, whatever the number of threads;
-//   - a list of (particle, wall element) pairs closer than the skin.
+//   - a list of (particle, wall) entries closer than the skin: the planes and
+//     rectangles within reach, then, for each mesh body within reach, the
+//     contact regions its nearby triangles may touch the particle in (one
+//     entry per region: a flat patch, a crease, a corner), with the
+//     candidate triangles themselves in a list of their own
+//     (neighbor/wall_rows.cpp).
 // Each entry carries the tangential spring of its contact; springs survive
-// rebuilds and reorderings. The lists stay valid while no particle has moved
+// rebuilds and reorderings. A mesh contact keeps its spring while it stays
+// in one region: across the internal edges of a flat patch, along a
+// straight crease. The lists stay valid while no particle has moved
 // more than half the skin and no particle plus wall more than the skin.
 #pragma once
 
 #include <cstdint>
 #include <vector>
 
+#include "demix/geometry/mesh_grid.hpp"
 #include "demix/geometry/walls.hpp"
 #include "demix/particles/particles.hpp"
 
@@ -40,11 +48,17 @@ struct PairList {
   std::size_t entries() const { return partner.size(); }
 };
 
-/// (particle, wall element) pairs that may touch, with contact history.
+/// (particle, wall) pairs that may touch, with contact history.
 struct WallList {
   std::vector<std::uint32_t> row_start;
-  std::vector<std::uint32_t> element;  ///< ascending within a row
+  /// Ascending within a row: wall elements (k < WallSet::size()), then the
+  /// contact regions of mesh bodies (WallSet::key_base(b) + key).
+  std::vector<std::uint32_t> element;
   std::vector<Vec3> spring;
+  /// The mesh triangles within reach of particle i:
+  /// mesh_triangle[mesh_start[i] .. mesh_start[i+1]), ascending, numbered
+  /// over all meshes (WallSet::triangle_base(b) + t).
+  std::vector<std::uint32_t> mesh_start, mesh_triangle;
 
   std::size_t entries() const { return element.size(); }
 };
@@ -57,7 +71,9 @@ class NeighborSearch {
 
   /// True when the lists may miss a contact: some particle moved more than
   /// half the skin since the last build, or a particle and a body together
-  /// more than the skin. Always true before the first build.
+  /// more than the skin (a body's move: its translation, or for a rotating
+  /// body the largest displacement of a point of its bounding box,
+  /// max_pose_distance). Always true before the first build.
   bool needs_rebuild(const Particles& p, const WallSet& wall_set) const;
 
   /// Largest distance a particle has moved since the last build, m.
@@ -86,15 +102,21 @@ class NeighborSearch {
   void set_rebuilds(std::uint64_t n) { rebuilds_ = n; }
   const std::vector<Vec3>& reference_positions() const { return x_ref_; }
   const std::vector<Vec3>& reference_body_offsets() const { return body_ref_; }
+  /// The rotating bodies' angles at the last build (rad; 0 for the others).
+  const std::vector<double>& reference_body_angles() const { return angle_ref_; }
   /// Restores the reference state of a checkpoint (lists are restored directly).
   /// Call it after assigning `pairs` and `walls` directly: it also rebuilds
   /// what is derived from the lists (entry_rows()).
-  void set_reference(std::vector<Vec3> x_ref, std::vector<Vec3> body_ref) {
+  void set_reference(std::vector<Vec3> x_ref, std::vector<Vec3> body_ref,
+                     std::vector<double> angle_ref) {
     x_ref_ = std::move(x_ref);
     body_ref_ = std::move(body_ref);
+    angle_ref_ = std::move(angle_ref);
     built_ = true;
     index_entry_rows();
   }
+  /// How far body b's points may have moved since the last build, m.
+  double body_displacement(const WallSet& wall_set, int b) const;
   bool built() const { return built_; }
 
   /// The row (first particle) of each pair entry: derived from
@@ -114,11 +136,30 @@ class NeighborSearch {
   /// (count_rows), the offsets are summed (size_lists), then each fills its
   /// rows with their springs (fill_rows).
   void build_rows(const Particles& p, const WallSet& wall_set, const Grid& grid, bool carry);
+  /// One thread's wall rows while they are built: the entries and the
+  /// candidate triangles of its rows one after the other, and the buffers
+  /// of a mesh query.
+  struct WallRows {
+    std::vector<std::uint32_t> ids, triangles;
+    std::vector<std::uint32_t> found, keys, scratch;
+  };
   void count_rows(const Particles& p, const WallSet& wall_set, const Grid& grid, std::uint32_t b,
-                  std::uint32_t e, std::vector<std::uint32_t>& mine);
+                  std::uint32_t e, std::vector<std::uint32_t>& mine, WallRows& walls);
   void size_lists(std::uint32_t n);
-  void fill_rows(const Particles& p, const WallSet& wall_set, bool carry, std::uint32_t b,
-                 std::uint32_t e, const std::vector<std::uint32_t>& mine);
+  void fill_rows(bool carry, std::uint32_t b, std::uint32_t e,
+                 const std::vector<std::uint32_t>& mine, const WallRows& walls);
+
+  // The wall part of the rows (wall_rows.cpp).
+  /// The grid of each mesh body, made for the cells of this rebuild (kept
+  /// while the mesh and the cell size stay the same).
+  void bin_meshes(const WallSet& wall_set, double cell);
+  /// Lists particle i's wall entries and mesh candidates into `rows`;
+  /// returns their counts.
+  std::pair<std::uint32_t, std::uint32_t> list_wall_row(const Particles& p, const WallSet& wall_set,
+                                                        std::uint32_t i, WallRows& rows) const;
+  /// Copies the rows [b, e) of `rows` into the wall list, with the springs
+  /// of the old list for the entries that persist (carry).
+  void fill_wall_rows(bool carry, std::uint32_t b, std::uint32_t e, const WallRows& rows);
   /// Calls visit(j) for every j > i within the skin of i, ascending.
   template <class Visit>
   void for_each_candidate(const Particles& p, const Grid& grid, std::uint32_t i,
@@ -132,8 +173,14 @@ class NeighborSearch {
   std::uint64_t rebuilds_ = 0;
   void index_entry_rows();
   std::vector<std::uint32_t> entry_row_;
-  std::vector<Vec3> x_ref_;     ///< positions at the last build
-  std::vector<Vec3> body_ref_;  ///< body offsets at the last build
+  std::vector<Vec3> x_ref_;        ///< positions at the last build
+  std::vector<Vec3> body_ref_;     ///< body offsets at the last build
+  std::vector<double> angle_ref_;  ///< rotating bodies' angles at the last build, rad
+  struct MeshBins {
+    const TriangleMesh* mesh = nullptr;
+    MeshGrid grid;
+  };
+  std::vector<MeshBins> mesh_bins_;  ///< per body (empty for one without a mesh)
   // Buffers of rebuild() (they hold nothing a checkpoint needs): the lists
   // of the previous build while the new ones are made, the cell sort, each
   // thread's rows, the permutation's spare arrays. All but the cell sort's
@@ -145,6 +192,7 @@ class NeighborSearch {
   } old_;
   std::vector<std::uint32_t> cell_of_, cell_start_, order_, fill_;
   std::vector<std::vector<std::uint32_t>> local_;
+  std::vector<WallRows> wall_local_;
   Particles::PermuteScratch scratch_;
 };
 

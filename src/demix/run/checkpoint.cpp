@@ -34,7 +34,7 @@ constexpr std::size_t kHeaderSize = 8 + 4 + 4 + 8 + 8;
 // diverge). Update the size here once describe() covers the new field.
 static_assert(sizeof(PairList) == 5 * sizeof(std::vector<int>),
               "PairList changed: update describe(PairList) in checkpoint.cpp");
-static_assert(sizeof(WallList) == 3 * sizeof(std::vector<int>),
+static_assert(sizeof(WallList) == 5 * sizeof(std::vector<int>),
               "WallList changed: update describe(WallList) in checkpoint.cpp");
 static_assert(sizeof(PbAccumulator) == 8 + 2 * 8 + 2 * sizeof(Vec3),
               "PbAccumulator changed: update describe(PbAccumulator) in checkpoint.cpp");
@@ -101,7 +101,7 @@ void describe_pairs(A& a, S& l) {
 
 template <class A, class S>
 void describe_walls(A& a, S& l) {
-  a(l.row_start), a(l.element), a(l.spring);
+  a(l.row_start), a(l.element), a(l.spring), a(l.mesh_start), a(l.mesh_triangle);
 }
 
 template <class A, class S>
@@ -142,6 +142,7 @@ ByteWriter encode_simulation(const Simulation& sim) {
   w.put(nb.rebuilds());
   w.put_vector(nb.reference_positions());
   w.put_vector(nb.reference_body_offsets());
+  w.put_vector(nb.reference_body_angles());
   w.put(sim.steps());
   w.put(sim.steps_since_origin());
   w.put(sim.time_origin());
@@ -171,7 +172,7 @@ SimulationState decode_simulation(ByteReader& r, const std::string& name) {
   describe_pairs(load, s.pairs);
   describe_walls(load, s.walls);
   load(s.rebuilds);
-  load(s.x_ref), load(s.body_ref);
+  load(s.x_ref), load(s.body_ref), load(s.body_angle_ref);
   load(s.steps), load(s.steps_since_origin), load(s.time_origin), load(s.frozen);
   return s;
 }
@@ -183,8 +184,8 @@ SimulationState decode_simulation(ByteReader& r, const std::string& name) {
 /// The structure of a decoded state: every index in range, every offset
 /// table monotone, so that a damaged (or forged) file with a valid checksum
 /// still cannot make the engine read out of bounds.
-void check_structure(SimulationState& s, std::size_t wall_elements, std::size_t bodies, bool gear,
-                     const std::string& name) {
+void check_structure(SimulationState& s, const WallSet& walls, bool gear, const std::string& name) {
+  const std::size_t wall_ids = walls.id_count(), bodies = walls.bodies().size();
   const std::size_t n = s.particles.size();
   s.particles.for_each_field([&](std::string_view field, auto& v) {
     const bool deriv = field.starts_with("x_d") || field.starts_with("w_d");
@@ -213,9 +214,13 @@ void check_structure(SimulationState& s, std::size_t wall_elements, std::size_t 
   offsets(s.walls.row_start, we, "wall-list");
   if (s.walls.spring.size() != we) damaged(name, "wall-list arrays differ in length");
   for (std::uint32_t el : s.walls.element)
-    if (el >= wall_elements) damaged(name, "a wall element is out of range");
+    if (el >= wall_ids) damaged(name, "a wall element is out of range");
+  offsets(s.walls.mesh_start, s.walls.mesh_triangle.size(), "mesh-candidate");
+  for (std::uint32_t t : s.walls.mesh_triangle)
+    if (t >= walls.triangle_count()) damaged(name, "a mesh triangle is out of range");
   if (s.x_ref.size() != n) damaged(name, "reference positions do not match the particles");
-  if (s.body_ref.size() != bodies) damaged(name, "reference body offsets do not match the bodies");
+  if (s.body_ref.size() != bodies || s.body_angle_ref.size() != bodies)
+    damaged(name, "reference body offsets do not match the bodies");
 }
 
 }  // namespace
@@ -380,13 +385,13 @@ void restore_simulation(Simulation& sim, SimulationState&& s, const std::string&
   if (s.particles.size() != sim.particles().size())
     throw InputError(fmt::format("{}: the checkpoint holds {} particles, the scenario {}", name,
                                  s.particles.size(), sim.particles().size()));
-  check_structure(s, sim.walls().size(), sim.walls().bodies().size(), gear, name);
+  check_structure(s, sim.walls(), gear, name);
   sim.particles() = std::move(s.particles);
   NeighborSearch& nb = sim.neighbors();
   nb.pairs = std::move(s.pairs);
   nb.walls = std::move(s.walls);
   nb.set_rebuilds(s.rebuilds);
-  nb.set_reference(std::move(s.x_ref), std::move(s.body_ref));
+  nb.set_reference(std::move(s.x_ref), std::move(s.body_ref), std::move(s.body_angle_ref));
   sim.restore_clock(s.steps, s.time_origin, s.steps_since_origin);
   sim.freeze_bodies(s.frozen);
 }

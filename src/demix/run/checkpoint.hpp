@@ -78,6 +78,7 @@ struct SimulationState {
   WallList walls;
   std::uint64_t rebuilds = 0;
   std::vector<Vec3> x_ref, body_ref;
+  std::vector<double> body_angle_ref;  ///< rotating bodies, rad
   std::uint64_t steps = 0, steps_since_origin = 0;
   double time_origin = 0.0;
   bool frozen = false;
