@@ -380,10 +380,8 @@ void estimate_memory(const Scenario& sc, const Particles& p, Derived& d) {
 void check_analysis(const Scenario& sc, const Particles& p) {
   const auto& a = sc.analysis;
   if (!a.enabled) return;
-  if (std::size_t(a.trajectories) > p.size())
-    throw InputError(
-        fmt::format("{}: analysis.trajectories: {} particles to track, but the scenario has {}",
-                    sc.file, a.trajectories, p.size()));
+  // More trajectories than particles is no error: all of them are followed
+  // (summary.json's analysis notes it; docs/analysis.md).
   // The velocity fields' grid (VelocityFieldAccumulator): at most 1e6 cells
   // along an axis of the box.
   for (int k = 0; k < 3; ++k)
