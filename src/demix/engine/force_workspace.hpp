@@ -134,7 +134,8 @@ struct ReactionColumns {
 
 /// A growable table of rows: the columns of Layout (a struct of column
 /// pointers with a static lay_out()), each capacity() doubles long, in one
-/// buffer.
+/// buffer. The table keeps its Layout of pointers into the buffer, laid out
+/// again whenever the buffer changes (reserve, copy, move).
 template <class Layout>
 class ColumnTable {
  public:
@@ -146,23 +147,48 @@ class ColumnTable {
     return c.taken();
   }();
 
+  ColumnTable() = default;
+  ColumnTable(const ColumnTable& o) : data_(o.data_), capacity_(o.capacity_) { lay_out(); }
+  ColumnTable(ColumnTable&& o) noexcept { take(o); }
+  ColumnTable& operator=(const ColumnTable& o) {
+    if (this != &o) data_ = o.data_, capacity_ = o.capacity_, lay_out();
+    return *this;
+  }
+  ColumnTable& operator=(ColumnTable&& o) noexcept {
+    if (this != &o) take(o);
+    return *this;
+  }
+  ~ColumnTable() = default;
+
   /// Room for at least `rows` rows (the contents are not kept).
   void reserve(std::size_t rows) {
     if (rows <= capacity_) return;
     capacity_ = std::max(rows, 2 * capacity_);
     data_.resize(kColumns * capacity_);
+    lay_out();
   }
   std::size_t capacity() const { return capacity_; }
   /// Pointers to the columns (valid until the next reserve()).
-  Layout columns() {
-    ColumnCursor c(data_.data(), capacity_);
-    return Layout::lay_out(c);
-  }
+  const Layout& columns() const { return columns_; }
   std::size_t bytes() const { return data_.capacity() * sizeof(double); }
 
  private:
+  void lay_out() {
+    ColumnCursor c(data_.data(), capacity_);
+    columns_ = Layout::lay_out(c);
+  }
+  void take(ColumnTable& o) {
+    data_ = std::move(o.data_);
+    capacity_ = o.capacity_;
+    lay_out();
+    o.data_ = {};
+    o.capacity_ = 0;
+    o.lay_out();
+  }
+
   std::vector<double> data_;
   std::size_t capacity_ = 0;
+  Layout columns_;
 };
 
 /// Scratch of the force pass, kept from step to step so that the step loop

@@ -32,7 +32,7 @@ std::size_t detail::list_touching_pairs_scalar(const Particles& p, PairList& pl,
   std::uint32_t* __restrict bi = b.pair_i.data();
   std::uint32_t* __restrict bj = b.pair_j.data();
   std::uint32_t* __restrict be = b.pair_entry.data();
-  const PairColumns col = b.pair.columns();
+  const PairColumns& col = b.pair.columns();
   std::size_t nc = 0;
   for (std::uint32_t i = i0; i < i1; ++i) {
     const Vec3 xi = p.x[i];
@@ -71,7 +71,7 @@ std::size_t detail::list_touching_pairs_avx512(const Particles& p, PairList& pl,
   std::uint32_t* bi = b.pair_i.data();
   std::uint32_t* bj = b.pair_j.data();
   std::uint32_t* be = b.pair_entry.data();
-  const PairColumns col = b.pair.columns();
+  const PairColumns& col = b.pair.columns();
   // Deinterleaving x0 y0 z0 x1 ... (three registers) into x, y and z.
   const __m512i gx1 = _mm512_setr_epi64(0, 3, 6, 9, 12, 15, 0, 0);
   const __m512i gx2 = _mm512_setr_epi64(0, 1, 2, 3, 4, 5, 10, 13);
@@ -177,8 +177,8 @@ template <class Law>
 [[gnu::noinline]] void pair_kernel(const Law& law, std::size_t nc, double dt,
                                    const double* __restrict v, const double* __restrict w,
                                    const double* __restrict m, const std::uint32_t* __restrict bi,
-                                   const std::uint32_t* __restrict bj, const PairColumns col,
-                                   const ReactionColumns reaction) {
+                                   const std::uint32_t* __restrict bj, const PairColumns& col,
+                                   const ReactionColumns& reaction) {
   DEMIX_INDEPENDENT_ITERATIONS
   for (std::size_t c = 0; c < nc; ++c) {
     const std::size_t i = bi[c], j = bj[c];
@@ -208,31 +208,38 @@ template <class Law>
   }
 }
 
-/// Lists the wall contacts of rows [i0, i1) in b (the dedupe rule of
+/// Lists the wall contacts of row i in b from row nw on (the dedupe rule of
 /// for_each_wall_entry decides), with their geometry and springs; clears the
-/// springs of the candidates that do not touch. Returns the count.
+/// springs of the candidates that do not touch. Returns the new count. Apart
+/// from list_wall_contacts' loop, so that the rows without walls (most) cost
+/// a comparison.
+[[gnu::noinline]] std::size_t list_row_walls(const Particles& p, std::uint32_t i, WallList& wl,
+                                             const WallSet& walls, Block& b, std::size_t nw) {
+  const WallColumns& col = b.wall.columns();
+  for_each_wall_entry(p, i, wl, walls,
+                      [&](std::uint32_t k, const WallHit& hit, double h, bool accepted) {
+                        if (!accepted) {
+                          wl.spring[k] = Vec3{};
+                          return;
+                        }
+                        col.normal.store(nw, hit.normal);
+                        col.overlap[nw] = h;
+                        col.velocity.store(nw, hit.velocity);
+                        col.spring_in.store(nw, wl.spring[k]);
+                        b.wall_i[nw] = i, b.wall_entry[nw] = k;
+                        ++nw;
+                      });
+  return nw;
+}
+
+/// The wall contacts of rows [i0, i1), listed in b. Returns the count.
 [[gnu::noinline]] std::size_t list_wall_contacts(const Particles& p, WallList& wl,
                                                  const WallSet& walls, std::uint32_t i0,
                                                  std::uint32_t i1, Block& b) {
   b.reserve_walls(wl.row_start[i1] - wl.row_start[i0]);
-  const WallColumns col = b.wall.columns();
   std::size_t nw = 0;
-  for (std::uint32_t i = i0; i < i1; ++i) {
-    if (wl.row_start[i] == wl.row_start[i + 1]) continue;
-    for_each_wall_entry(p, i, wl, walls,
-                        [&](std::uint32_t k, const WallHit& hit, double h, bool accepted) {
-                          if (!accepted) {
-                            wl.spring[k] = Vec3{};
-                            return;
-                          }
-                          col.normal.store(nw, hit.normal);
-                          col.overlap[nw] = h;
-                          col.velocity.store(nw, hit.velocity);
-                          col.spring_in.store(nw, wl.spring[k]);
-                          b.wall_i[nw] = i, b.wall_entry[nw] = k;
-                          ++nw;
-                        });
-  }
+  for (std::uint32_t i = i0; i < i1; ++i)
+    if (wl.row_start[i] != wl.row_start[i + 1]) nw = list_row_walls(p, i, wl, walls, b, nw);
   return nw;
 }
 
@@ -243,7 +250,7 @@ template <class Law>
 [[gnu::noinline]] void wall_kernel(const Law& law, std::size_t nw, double dt,
                                    const double* __restrict v, const double* __restrict w,
                                    const double* __restrict r, const double* __restrict m,
-                                   const std::uint32_t* __restrict bi, const WallColumns col) {
+                                   const std::uint32_t* __restrict bi, const WallColumns& col) {
   DEMIX_INDEPENDENT_ITERATIONS
   for (std::size_t c = 0; c < nw; ++c) {
     const std::size_t i = bi[c];
@@ -350,7 +357,7 @@ ForceStats compute(const Law& law, Particles& p, NeighborSearch& nb, const WallS
   double max_rel = 0.0;
   ws.ensure_threads(omp_get_max_threads());
   ws.reserve_entries(entries);
-  const ReactionColumns reactions = ws.reaction.columns();
+  const ReactionColumns& reactions = ws.reaction.columns();
   reactions.force.store(entries, Vec3{});  // the zero slot
   reactions.torque.store(entries, Vec3{});
   std::uint32_t* slot = ws.slot.data();
@@ -386,7 +393,7 @@ ForceStats compute(const Law& law, Particles& p, NeighborSearch& nb, const WallS
 }  // namespace
 
 void detail::run_pair_kernel(const contact::ContactLaw& law, const Particles& p, std::size_t nc,
-                             double dt, Block& b, ReactionColumns reactions) {
+                             double dt, Block& b, const ReactionColumns& reactions) {
   std::visit([&](const auto& l) { evaluate_pairs(l, p, nc, dt, b, reactions); }, law);
 }
 

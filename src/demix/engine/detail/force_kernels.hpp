@@ -46,7 +46,7 @@ std::size_t list_touching_pairs_avx512(const Particles& p, PairList& pl, const s
 /// listed in b: the results in b.pair's out columns, the reactions in
 /// `reactions` (rows 0 .. nc-1).
 void run_pair_kernel(const contact::ContactLaw& law, const Particles& p, std::size_t nc, double dt,
-                     ForceWorkspace::Block& b, ReactionColumns reactions);
+                     ForceWorkspace::Block& b, const ReactionColumns& reactions);
 
 /// The force pass's wall kernel for the law `law` holds, over the nw wall
 /// contacts listed in b: the results in b.wall's out columns.
