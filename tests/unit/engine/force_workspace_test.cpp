@@ -1,0 +1,78 @@
+// The force pass's column tables: one buffer, columns by name, and a layout
+// that always points into the table's own buffer (after growing, copying,
+// moving).
+#include "demix/engine/force_workspace.hpp"
+
+#include <gtest/gtest.h>
+
+#include <utility>
+
+namespace demix {
+namespace {
+
+TEST(ColumnTable, CountsTheColumnsItsLayoutTakes) {
+  EXPECT_EQ(ColumnTable<ContactResults>::kColumns, 10u);
+  EXPECT_EQ(ColumnTable<PairColumns>::kColumns, 19u);
+  EXPECT_EQ(ColumnTable<WallColumns>::kColumns, 20u);
+  EXPECT_EQ(ColumnTable<ReactionColumns>::kColumns, 6u);
+}
+
+TEST(ColumnTable, ColumnsAreDisjointRowsOfOneBuffer) {
+  ColumnTable<PairColumns> t;
+  t.reserve(5);
+  ASSERT_GE(t.capacity(), 5u);
+  const PairColumns& c = t.columns();
+  // In the layout's order, one capacity apart.
+  const double* cols[] = {c.d.x,
+                          c.d.y,
+                          c.d.z,
+                          c.d2,
+                          c.radius_i,
+                          c.radius_j,
+                          c.spring_in.x,
+                          c.spring_in.y,
+                          c.spring_in.z,
+                          c.out.force.x,
+                          c.out.force.y,
+                          c.out.force.z,
+                          c.out.arm_cross.x,
+                          c.out.arm_cross.y,
+                          c.out.arm_cross.z,
+                          c.out.spring.x,
+                          c.out.spring.y,
+                          c.out.spring.z,
+                          c.out.overlap_ratio};
+  for (std::size_t k = 1; k < std::size(cols); ++k)
+    EXPECT_EQ(cols[k] - cols[k - 1], std::ptrdiff_t(t.capacity())) << "column " << k;
+  EXPECT_EQ(t.bytes(), ColumnTable<PairColumns>::kColumns * t.capacity() * sizeof(double));
+}
+
+TEST(ColumnTable, LayoutFollowsTheBufferThroughGrowthCopyAndMove) {
+  ColumnTable<ReactionColumns> a;
+  a.reserve(4);
+  a.columns().torque.store(3, Vec3{1, 2, 3});
+  a.reserve(1000);  // grows: contents not kept, layout renewed
+  a.columns().torque.store(999, Vec3{4, 5, 6});
+  EXPECT_EQ(a.columns().torque.load(999), (Vec3{4, 5, 6}));
+
+  ColumnTable<ReactionColumns> b = a;  // a copy has its own buffer
+  a.columns().torque.store(999, Vec3{7, 8, 9});
+  EXPECT_EQ(b.columns().torque.load(999), (Vec3{4, 5, 6}));
+  EXPECT_NE(b.columns().force.x, a.columns().force.x);
+
+  const double* buffer = a.columns().force.x;
+  ColumnTable<ReactionColumns> c = std::move(a);  // a move takes the buffer
+  EXPECT_EQ(c.columns().force.x, buffer);
+  EXPECT_EQ(c.columns().torque.load(999), (Vec3{7, 8, 9}));
+  EXPECT_EQ(a.capacity(), 0u);
+  EXPECT_EQ(a.bytes(), 0u);
+
+  b = c;  // copy-assigned: c's values in b's own buffer
+  EXPECT_EQ(b.columns().torque.load(999), (Vec3{7, 8, 9}));
+  EXPECT_NE(b.columns().force.x, c.columns().force.x);
+  b = std::move(c);
+  EXPECT_EQ(b.columns().force.x, buffer);
+}
+
+}  // namespace
+}  // namespace demix
