@@ -32,7 +32,7 @@ std::size_t detail::list_touching_pairs_scalar(const Particles& p, PairList& pl,
   std::uint32_t* __restrict bi = b.pair_i.data();
   std::uint32_t* __restrict bj = b.pair_j.data();
   std::uint32_t* __restrict be = b.pair_entry.data();
-  const PairColumns& col = b.pair.columns();
+  const PairColumns col = b.pair.columns();  // a local copy: its pointers in registers
   std::size_t nc = 0;
   for (std::uint32_t i = i0; i < i1; ++i) {
     const Vec3 xi = p.x[i];
@@ -71,7 +71,7 @@ std::size_t detail::list_touching_pairs_avx512(const Particles& p, PairList& pl,
   std::uint32_t* bi = b.pair_i.data();
   std::uint32_t* bj = b.pair_j.data();
   std::uint32_t* be = b.pair_entry.data();
-  const PairColumns& col = b.pair.columns();
+  const PairColumns col = b.pair.columns();  // a local copy: its pointers in registers
   // Deinterleaving x0 y0 z0 x1 ... (three registers) into x, y and z.
   const __m512i gx1 = _mm512_setr_epi64(0, 3, 6, 9, 12, 15, 0, 0);
   const __m512i gx2 = _mm512_setr_epi64(0, 1, 2, 3, 4, 5, 10, 13);
