@@ -377,7 +377,7 @@ void estimate_memory(const Scenario& sc, const Particles& p, Derived& d) {
 
 /// What the paper's measures need of the scenario and its particles
 /// (analysis/), refused here so that validate refuses it as run would.
-void check_analysis(const Scenario& sc, const Particles& p) {
+void check_analysis(const Scenario& sc) {
   const auto& a = sc.analysis;
   if (!a.enabled) return;
   // More trajectories than particles is no error: all of them are followed
@@ -407,7 +407,7 @@ Derived derive(const Scenario& sc, const Particles& p) {
 Prepared prepare(const Scenario& sc) {
   Prepared out{make_particles(sc), {}};
   out.derived = derive(sc, out.particles);
-  check_analysis(sc, out.particles);
+  check_analysis(sc);
   return out;
 }
 
