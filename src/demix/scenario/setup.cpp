@@ -377,13 +377,11 @@ void estimate_memory(const Scenario& sc, const Particles& p, Derived& d) {
 
 /// What the paper's measures need of the scenario and its particles
 /// (analysis/), refused here so that validate refuses it as run would.
-void check_analysis(const Scenario& sc, const Particles& p) {
+void check_analysis(const Scenario& sc) {
   const auto& a = sc.analysis;
   if (!a.enabled) return;
-  if (std::size_t(a.trajectories) > p.size())
-    throw InputError(
-        fmt::format("{}: analysis.trajectories: {} particles to track, but the scenario has {}",
-                    sc.file, a.trajectories, p.size()));
+  // More trajectories than particles is no error: all of them are followed
+  // (summary.json's analysis notes it; docs/analysis.md).
   // The velocity fields' grid (VelocityFieldAccumulator): at most 1e6 cells
   // along an axis of the box.
   for (int k = 0; k < 3; ++k)
@@ -409,7 +407,7 @@ Derived derive(const Scenario& sc, const Particles& p) {
 Prepared prepare(const Scenario& sc) {
   Prepared out{make_particles(sc), {}};
   out.derived = derive(sc, out.particles);
-  check_analysis(sc, out.particles);
+  check_analysis(sc);
   return out;
 }
 
