@@ -19,6 +19,7 @@
 #include "demix/io/atomic_file.hpp"
 #include "demix/run/paper_study.hpp"
 #include "demix/run/runner.hpp"
+#include "demix/scenario/meshes.hpp"
 #include "demix/scenario/scenario_doc.hpp"
 #include "demix/scenario/scenario_json.hpp"
 #include "demix/scenario/setup.hpp"
@@ -63,6 +64,10 @@ int validate(const std::string& file, const std::vector<std::string>& sets) {
   fmt::print("steps         {} for {:g} s, a sample every {} steps\n", d.steps,
              sc.simulation.duration, d.sample_every);
   fmt::print("memory        about {:.1f} MB\n", double(d.memory_bytes) / 1e6);
+  for (const std::string& line : mesh_summaries(sc))
+    fmt::print("mesh          {}\n", line);
+  for (const std::string& w : mesh_warnings(sc))
+    fmt::print(stderr, "warning: {}\n", w);
   fmt::print("resolved scenario and derived values:\n");
   Json j = Json::object();
   j["scenario_file"] = sc.file;

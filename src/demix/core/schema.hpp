@@ -26,7 +26,8 @@
 //   v.rule(ok, key, message)        a check that ties keys (refused unless ok)
 //   v.set(field, value)             a value the description resolves (a
 //                                   default that depends on another key)
-//   v.given(key), v.holds_number(key)   what the file says (false unless reading)
+//   v.given(key), v.holds_number(key), v.holds_string(key)
+//                                   what the file says (false unless reading)
 //   v.context(text)                 what requires the keys that follow
 //                                   ("a triangle motion"), for "missing" messages
 #pragma once
@@ -105,6 +106,7 @@ struct IgnoreChecks {
   void set(const T&, U&&) {}
   bool given(std::string_view) const { return false; }
   bool holds_number(std::string_view) const { return false; }
+  bool holds_string(std::string_view) const { return false; }
   void context(std::string_view) {}
 };
 

@@ -8,8 +8,20 @@
 #include <vector>
 
 #include "demix/core/vec3.hpp"
+#include "demix/geometry/mesh_contact.hpp"
 
 namespace demix {
+
+/// Buffers of the mesh contacts of one row (engine/forces.hpp,
+/// for_each_mesh_contact), kept from step to step (one per thread).
+struct MeshRowScratch {
+  std::vector<std::uint32_t> local;  ///< one body's candidates, its own triangle numbers
+  std::vector<MeshContact> found;
+  MeshContactScratch contacts;
+  /// The hand-over of springs between a body's regions: entries that lost
+  /// their contact with a spring, and contacts new in their region.
+  std::vector<std::uint32_t> donors, recipients;
+};
 
 /// Three columns of a structure of arrays: one Vec3 per row.
 struct Vec3Columns {
@@ -205,6 +217,7 @@ class ForceWorkspace {
     /// Per wall contact: its particle and its entry in the wall list.
     std::vector<std::uint32_t> wall_i, wall_entry;
     ColumnTable<WallColumns> wall;
+    MeshRowScratch mesh;
     void reserve_pairs(std::size_t n);
     void reserve_walls(std::size_t n);
   };

@@ -208,6 +208,49 @@ template <class Law>
   }
 }
 
+/// The mesh contacts of row i, listed in b from row nw on, as
+/// list_row_walls lists the others. Returns the new count.
+///
+/// A contact keeps its spring while it stays in its region (a flat patch, a
+/// straight crease). When it crosses into a neighbouring region of the same
+/// body (a face across a convex edge onto the edge's rounded region, then
+/// onto the next face), the spring goes with it: a contact new in its region
+/// takes the spring of an entry of the same body and row that had one and
+/// has lost its contact in this step (the first such, by region number);
+/// springs of entries that lost their contact and were not handed over are
+/// cleared.
+[[gnu::noinline]] std::size_t list_row_meshes(const Particles& p, std::uint32_t i, WallList& wl,
+                                              const WallSet& walls, Block& b, std::size_t nw) {
+  const WallColumns& col = b.wall.columns();
+  MeshRowScratch& s = b.mesh;
+  s.donors.clear(), s.recipients.clear();
+  const Vec3 none{};
+  for_each_mesh_contact(
+      p, i, wl, walls, s,
+      [&](std::uint32_t k, const MeshWallContact& c, bool touching) {
+        const bool has_spring = !(wl.spring[k] == none);
+        if (!touching) {
+          if (has_spring) s.donors.push_back(k);
+          return;
+        }
+        if (!has_spring) s.recipients.push_back(std::uint32_t(nw));
+        col.normal.store(nw, c.normal);
+        col.overlap[nw] = c.overlap;
+        col.velocity.store(nw, c.velocity);
+        col.spring_in.store(nw, wl.spring[k]);
+        b.wall_i[nw] = i, b.wall_entry[nw] = k;
+        ++nw;
+      },
+      [&] {
+        for (std::size_t q = 0; q < s.donors.size(); ++q) {
+          if (q < s.recipients.size()) col.spring_in.store(s.recipients[q], wl.spring[s.donors[q]]);
+          wl.spring[s.donors[q]] = Vec3{};
+        }
+        s.donors.clear(), s.recipients.clear();
+      });
+  return nw;
+}
+
 /// Lists the wall contacts of row i in b from row nw on (the dedupe rule of
 /// for_each_wall_entry decides), with their geometry and springs; clears the
 /// springs of the candidates that do not touch. Returns the new count. Apart
@@ -229,6 +272,7 @@ template <class Law>
                         b.wall_i[nw] = i, b.wall_entry[nw] = k;
                         ++nw;
                       });
+  if (wl.mesh_start[i] != wl.mesh_start[i + 1]) nw = list_row_meshes(p, i, wl, walls, b, nw);
   return nw;
 }
 

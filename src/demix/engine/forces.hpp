@@ -99,13 +99,6 @@ struct MeshWallContact {
   Vec3 velocity;       ///< the body's velocity at the point, m/s
 };
 
-/// Buffers of for_each_mesh_contact, kept from step to step (one per thread).
-struct MeshRowScratch {
-  std::vector<std::uint32_t> local;  ///< one body's candidates, its own triangle numbers
-  std::vector<MeshContact> found;
-  MeshContactScratch contacts;
-};
-
 /// Walks the mesh entries of particle i (the contact regions of the mesh
 /// bodies near it, after its wall-element entries) and says which hold a
 /// contact: for each body, the contacts of mesh_contacts (geometry/
@@ -113,10 +106,11 @@ struct MeshRowScratch {
 /// particle's centre mapped into the body frame; visit(k, contact, true) for
 /// the entry k of each contact's region (the contact mapped back into the
 /// world, with the rigid-body velocity of its point), visit(k, {}, false) for
-/// the entries without one.
-template <class Visit>
+/// the entries without one; body_done() after each body's entries.
+template <class Visit, class BodyDone>
 void for_each_mesh_contact(const Particles& p, std::uint32_t i, const WallList& wl,
-                           const WallSet& walls, MeshRowScratch& s, Visit&& visit) {
+                           const WallSet& walls, MeshRowScratch& s, Visit&& visit,
+                           BodyDone&& body_done) {
   std::uint32_t c = wl.mesh_start[i];
   const std::uint32_t c_end = wl.mesh_start[i + 1];
   if (c == c_end) return;
@@ -153,6 +147,7 @@ void for_each_mesh_contact(const Particles& p, std::uint32_t i, const WallList& 
       w.velocity = walls.body_twist(b).at(w.point);
       visit(k, w, true);
     }
+    body_done();
   }
 }
 

@@ -131,27 +131,97 @@ std::string particles_vtu(const Particles& p, double time) {
   return xml + file_tail("UnstructuredGrid", a);
 }
 
-std::string bodies_vtp(const WallSet& walls, double time) {
+namespace {
+
+/// The polygons of the bodies at the walls' current time.
+struct BodyPolys {
   std::vector<double> points, velocity;
   std::vector<std::int64_t> connectivity, offsets;
   std::vector<std::int32_t> body;
+
+  /// One polygon of body b with these world corners; its velocity is the
+  /// body's at the polygon's centroid.
+  void add(const WallSet& walls, int b, std::initializer_list<Vec3> corners) {
+    Vec3 centroid;
+    for (const Vec3& c : corners) {
+      connectivity.push_back(std::int64_t(points.size() / 3));
+      points.insert(points.end(), {c.x, c.y, c.z});
+      centroid += c;
+    }
+    offsets.push_back(std::int64_t(connectivity.size()));
+    body.push_back(b);
+    const Vec3 bv = walls.body_twist(b).rotating
+                        ? walls.body_twist(b).at(centroid * (1.0 / double(corners.size())))
+                        : walls.body_velocity(b);
+    velocity.insert(velocity.end(), {bv.x, bv.y, bv.z});
+  }
+};
+
+/// Whether some body is a mesh or rotates: its file then carries each
+/// body's pose as field data (the files of other runs stay as they were).
+bool has_poses(const WallSet& walls) {
+  for (std::size_t b = 0; b < walls.bodies().size(); ++b)
+    if (walls.mesh(int(b)) || walls.body_rotates(int(b))) return true;
+  return false;
+}
+
+/// Field data body_rotation (9 per body, by rows), body_pivot and
+/// body_shift (3 per body): x_world = R (x_body - pivot) + pivot + shift.
+std::string pose_fields(Appended& a, const WallSet& walls) {
+  std::vector<double> rotation, pivot, shift;
+  for (std::size_t b = 0; b < walls.bodies().size(); ++b) {
+    const Pose& p = walls.body_pose(int(b));
+    const Mat3 r = p.rotated ? p.rotation : Mat3{};
+    for (const Vec3& row : {r.r0, r.r1, r.r2})
+      rotation.insert(rotation.end(), {row.x, row.y, row.z});
+    pivot.insert(pivot.end(), {p.pivot.x, p.pivot.y, p.pivot.z});
+    const Vec3 sh = p.rotated ? p.shift : walls.body_offset(int(b));
+    shift.insert(shift.end(), {sh.x, sh.y, sh.z});
+  }
+  return a.array("Float64", "body_rotation", 9, rotation, true) +
+         a.array("Float64", "body_pivot", 3, pivot, true) +
+         a.array("Float64", "body_shift", 3, shift, true);
+}
+
+}  // namespace
+
+std::string bodies_vtp(const WallSet& walls, double time) {
+  BodyPolys q;
   for (std::size_t k = walls.plane_count(); k < walls.size(); ++k) {
     const WallSet::Element& e = walls.element(k);
     const RectangleShape& r = e.rect;
-    const Vec3 o = r.origin + walls.body_offset(e.body);
     const Vec3 u = r.lu * r.eu, v = r.lv * r.ev;
-    for (const Vec3& c : {o, o + u, o + u + v, o + v}) {
-      connectivity.push_back(std::int64_t(points.size() / 3));
-      points.insert(points.end(), {c.x, c.y, c.z});
+    const Pose& pose = walls.body_pose(e.body);
+    if (pose.rotated) {
+      const Vec3 o = r.origin;
+      q.add(
+          walls, e.body,
+          {pose.to_world(o), pose.to_world(o + u), pose.to_world(o + u + v), pose.to_world(o + v)});
+      continue;
     }
-    offsets.push_back(std::int64_t(connectivity.size()));
-    body.push_back(e.body);
-    const Vec3 bv = walls.body_velocity(e.body);
-    velocity.insert(velocity.end(), {bv.x, bv.y, bv.z});
+    const Vec3 o = r.origin + walls.body_offset(e.body);
+    q.add(walls, e.body, {o, o + u, o + u + v, o + v});
   }
+  for (int b : walls.mesh_bodies()) {
+    const TriangleMesh& m = *walls.mesh(b);
+    const Pose& pose = walls.body_pose(b);
+    for (std::uint32_t t = 0; t < m.triangle_count(); ++t) {
+      const auto& v = m.triangle(t);
+      q.add(walls, b,
+            {pose.to_world(m.vertex(v[0])), pose.to_world(m.vertex(v[1])),
+             pose.to_world(m.vertex(v[2]))});
+    }
+  }
+  auto& [points, velocity, connectivity, offsets, body] = q;
   Appended a;
   std::string xml = file_head("PolyData");
-  xml += time_field(a, time);
+  if (has_poses(walls)) {
+    std::string field = time_field(a, time);
+    field.insert(field.size() - std::string("</FieldData>\n").size(), pose_fields(a, walls));
+    xml += field;
+  } else {
+    xml += time_field(a, time);
+  }
   xml += fmt::format(
       "<Piece NumberOfPoints=\"{}\" NumberOfVerts=\"0\" NumberOfLines=\"0\" NumberOfStrips=\"0\" "
       "NumberOfPolys=\"{}\">\n",
@@ -203,7 +273,7 @@ void VtkSeries::write(const Particles& p, const WallSet& walls, double time) {
   const std::size_t k = moments_.size();
   m.particles_file = fmt::format("vtk/particles_{:06d}.vtu", k);
   write_file_atomically((fs::path(dir_) / m.particles_file).string(), particles_vtu(p, time));
-  if (walls.size() > walls.plane_count()) {
+  if (walls.size() > walls.plane_count() || !walls.mesh_bodies().empty()) {
     m.bodies_file = fmt::format("vtk/bodies_{:06d}.vtp", k);
     write_file_atomically((fs::path(dir_) / m.bodies_file).string(), bodies_vtp(walls, time));
   }

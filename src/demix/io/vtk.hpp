@@ -3,8 +3,13 @@
 //   particles  .vtu  unstructured grid, one vertex cell per sphere; point data
 //                    radius (m), id, velocity (m/s), angular_velocity (rad/s),
 //                    force (N); field data TimeValue (s). Rows sorted by id.
-//   bodies     .vtp  poly data, one quad per body rectangle at its current
-//                    position; cell data body (index) and velocity (m/s).
+//   bodies     .vtp  poly data, one quad per body rectangle and one triangle
+//                    per mesh triangle, at the body's current pose; cell data
+//                    body (index) and velocity (m/s, the body's at the
+//                    polygon's centroid). When a body is a mesh or rotates,
+//                    field data also give each body's pose: body_rotation
+//                    (R by rows), body_pivot, body_shift (m), with
+//                    x_world = R (x_body - pivot) + pivot + shift.
 //   collection .pvd  every moment written so far, particles as part 0 and
 //                    bodies as part 1, so ParaView opens the time series at once
 //                    (render the particles with a Sphere glyph scaled by radius,

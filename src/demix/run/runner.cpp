@@ -1,5 +1,7 @@
 #include "demix/run/runner.hpp"
 
+#include "demix/scenario/meshes.hpp"
+
 #include <fmt/format.h>
 #include <omp.h>
 
@@ -409,6 +411,9 @@ void Run::stopped(int sig) const {
 Json run(const Scenario& sc, const RunOptions& opt, Checkpoint* resume) {
   const StopSignalScope signals;  // SIGINT, SIGTERM: stop at the next step, saved
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
+  if (!opt.quiet)
+    for (const std::string& w : mesh_warnings(sc))
+      fmt::print(stderr, "warning: {}\n", w);
   Run r(sc, opt, prepare(sc));  // what validate checks, too
   if (resume)
     r.restore(std::move(*resume));

@@ -44,13 +44,16 @@ inline const std::array<schema::Option<RadiusDistribution>, 1> kRadiusDistributi
     {"uniform", RadiusDistribution::kUniform, "radii drawn uniformly in [min, max] (seeded)"},
 }};
 
-inline const std::array<schema::Option<Motion::Type>, 3> kMotionTypes = {{
+inline const std::array<schema::Option<Motion::Type>, 4> kMotionTypes = {{
     {Motion::type_name(Motion::Type::kStatic), Motion::Type::kStatic, "at rest"},
     {Motion::type_name(Motion::Type::kTriangle), Motion::Type::kTriangle,
      "from 0 forward at `speed` to `travel`, back at the same speed, repeat (period 2 "
      "travel/speed)"},
     {Motion::type_name(Motion::Type::kSine), Motion::Type::kSine,
      "amplitude · sin(2π frequency t + phase)"},
+    {Motion::type_name(Motion::Type::kRotate), Motion::Type::kRotate,
+     "rotation about `axis` through `center` at `angular_velocity` (right-handed), from rest "
+     "over `spin_up` if given"},
 }};
 
 /// The keys of a body's motion: every key is known whatever the type, so
@@ -105,6 +108,54 @@ void describe_motion(V& v, S& m) {
                   .used = sine,
                   .origin = kFromDemix,
                   .doc = "`sine`: the phase at t = 0"});
+  const bool rot = m.type == T::kRotate;
+  v.context("a rotate motion");
+  v.key(m.axis, {.name = "axis",
+                 .used = rot,
+                 .origin = kFromDemix,
+                 .doc = "`rotate`: the axis's direction (normalised)"});
+  v.rule(!rot || norm(m.axis) > 0, "axis", "must not be the zero vector");
+  v.set(m.axis, norm(m.axis) > 0 ? m.axis * (1.0 / norm(m.axis)) : Vec3{0, 0, 1});
+  v.key(m.center, {.name = "center",
+                   .unit = "m",
+                   .required = rot,
+                   .used = rot,
+                   .default_text = "—",
+                   .doc = "`rotate`: required, a point of the axis"});
+  v.key(m.angular_velocity, {.name = "angular_velocity",
+                             .unit = "rad/s",
+                             .required = rot,
+                             .used = rot,
+                             .default_text = "—",
+                             .doc = "`rotate`: required; negative turns the other way"});
+  v.key(m.spin_up, {.name = "spin_up",
+                    .unit = "s",
+                    .bounds = kNonNegative,
+                    .used = rot,
+                    .origin = kFromDemix,
+                    .doc = "`rotate`: time of a uniform angular acceleration from rest up to "
+                           "`angular_velocity`, 0 = at full speed from t = 0"});
+}
+
+/// The keys of a body's mesh (table form; `mesh = "file.stl"` is the same
+/// with scale 1 and offset 0).
+template <class V, class S>
+void describe_mesh(V& v, S& m, bool given) {
+  using namespace schema;
+  v.context("a mesh table");
+  v.path(m.file, {.name = "file",
+                  .required = given,
+                  .default_text = "required",
+                  .doc = "the STL file (ASCII or binary), relative to the scenario file"});
+  v.rule(!given || !m.file.empty(), "file", "must not be empty");
+  v.key(m.scale, {.name = "scale",
+                  .bounds = kPositive,
+                  .origin = kFromDemix,
+                  .doc = "metres per file unit (0.001 for a file in millimetres)"});
+  v.key(m.offset, {.name = "offset",
+                   .unit = "m",
+                   .origin = kFromDemix,
+                   .doc = "added to every vertex after scaling (the body frame)"});
 }
 
 /// The keys of a rectangle of a body.
@@ -140,18 +191,31 @@ void describe_body(V& v, S& b, std::size_t k, const Bodies& bodies) {
   v.rule(!b.name.empty(), "name", "must not be empty");
   for (std::size_t j = 0; j < k && j < bodies.size(); ++j)
     v.rule(bodies[j].name != b.name, "name", fmt::format("duplicate body name \"{}\"", b.name));
+  const bool has_mesh = v.given("mesh") || !b.mesh.file.empty();
+  v.rule(!(has_mesh && v.given("rectangles")), "mesh",
+         "a body has either rectangles or mesh, not both");
   v.tables(b.rectangles,
            TableArray{.key = Key{.name = "rectangles",
-                                 .required = true,
+                                 .required = !has_mesh,
                                  .doc = "`[{ origin = [x,y,z], u = [..], v = [..] }, ...]`: "
                                         "rectangles at displacement 0. Contacts with a rectangle "
                                         "use its closest point (face, edge or corner); a sphere "
                                         "touching several rectangles of one body on an edge or "
                                         "corner they share is pushed once"},
-                      .missing = "missing: a body needs at least one rectangle",
+                      .missing = "missing: a body needs `rectangles` or `mesh`",
                       .not_array = "must be a non-empty array of { origin, u, v } tables",
                       .not_table = "must be a table { origin = [..], u = [..], v = [..] }"},
            [](auto& t, auto& r, std::size_t) { describe_rectangle(t, r); });
+  if (v.holds_string("mesh"))
+    v.path(b.mesh.file, {.name = "mesh", .doc = "the STL file (scale 1, offset 0)"});
+  else
+    v.table({.name = "mesh",
+             .used = has_mesh,
+             .doc = "a triangle mesh instead of rectangles: `\"x.stl\"` (relative to the "
+                    "scenario, ASCII or binary STL, metres) or `{ file, scale, offset }`; "
+                    "contacts by the mesh rule of docs/contact-laws.md"},
+            [&](auto& t) { describe_mesh(t, b.mesh, has_mesh); });
+  v.rule(!v.holds_string("mesh") || !b.mesh.file.empty(), "mesh", "must not be empty");
   v.table({.name = "motion",
            .doc = "the prescribed motion; its clock is the production run's "
                   "(t = 0 after the preparation)"},

@@ -9,6 +9,8 @@
 
 #include "demix/core/error.hpp"
 #include "demix/core/rng.hpp"
+#include "demix/geometry/mesh_grid.hpp"
+#include "demix/geometry/mesh_solid.hpp"
 #include "demix/io/particle_csv.hpp"
 
 namespace demix {
@@ -86,15 +88,33 @@ class PlacementGrid {
  public:
   PlacementGrid(const Scenario& sc, const std::vector<double>& radii)
       : radii_(radii), cell_(2.0 * sc.particles.radius_max) {
-    for (const Body& b : sc.bodies)
-      bodies_.push_back(body_box(b));
+    for (const Body& b : sc.bodies) {
+      if (!b.shape) {
+        bodies_.push_back(body_box(b));
+        continue;
+      }
+      const MeshClosure closure = mesh_closure(b.shape->mesh);
+      meshes_.push_back({&b.shape->mesh, b.motion.pose(0.0), MeshGrid(b.shape->mesh, cell_),
+                         closure == MeshClosure::kSolid, closure == MeshClosure::kContainer});
+    }
     positions.reserve(radii.size());
   }
 
-  /// Whether a sphere of radius r at c overlaps no body and no placed sphere.
+  /// Whether a sphere of radius r at c overlaps no body and no placed sphere:
+  /// it touches no rectangle body's bounding box and no mesh triangle, lies
+  /// outside every closed solid mesh and inside every closed container.
   bool fits(const Vec3& c, double r) const {
     for (const Aabb& b : bodies_)
       if (b.overlaps_sphere(c, r)) return false;
+    for (const MeshObstacle& m : meshes_) {
+      const Vec3 q = m.pose.to_body(c);
+      near_.clear();
+      m.grid.query(*m.mesh, q, r, near_, scratch_);
+      if (!near_.empty()) return false;
+      if (!m.solid && !m.container) continue;
+      const double w = std::abs(winding_number(*m.mesh, q));
+      if (m.solid ? w > 0.5 : w < 0.5) return false;
+    }
     const int cx = cell(c.x), cy = cell(c.y), cz = cell(c.z);
     for (int a = cx - 1; a <= cx + 1; ++a)
       for (int b = cy - 1; b <= cy + 1; ++b)
@@ -123,9 +143,19 @@ class PlacementGrid {
     return (std::int64_t(cx) * 1000003 + cy) * 1000003 + cz;
   }
 
+  /// A mesh body at its pose at t = 0, binned for the placement's queries.
+  struct MeshObstacle {
+    const TriangleMesh* mesh;
+    Pose pose;
+    MeshGrid grid;
+    bool solid, container;
+  };
+
   const std::vector<double>& radii_;
   double cell_;
   std::vector<Aabb> bodies_;
+  std::vector<MeshObstacle> meshes_;
+  mutable std::vector<std::uint32_t> near_, scratch_;
   std::unordered_map<std::int64_t, std::vector<std::uint32_t>> grid_;
 };
 

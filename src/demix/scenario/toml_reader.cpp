@@ -1,5 +1,7 @@
 #include "demix/scenario/toml_reader.hpp"
 
+#include "demix/scenario/meshes.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -305,6 +307,10 @@ class Reader {
     const toml::node* n = table_ ? table_->get(key) : nullptr;
     return n && n->is_number();
   }
+  bool holds_string(std::string_view key) const {
+    const toml::node* n = table_ ? table_->get(key) : nullptr;
+    return n && n->is_string();
+  }
   void context(std::string_view what) { context_ = what; }
 
   // ----
@@ -483,6 +489,7 @@ Scenario read(const toml::table& doc, const Origins& origins, const std::string&
   Reader root(&doc, "", origins, base_dir);
   Scenario::describe(root, sc);
   root.check_unknown();
+  load_body_meshes(sc);
   return sc;
 }
 
