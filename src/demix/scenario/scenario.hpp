@@ -537,8 +537,8 @@ struct Scenario {
              .origin = kFromDemix,
              .doc = "between ParaView files, 0 = none: `vtk/particles_<k>.vtu` (radius, id, "
                     "velocity, angular velocity, force), `vtk/bodies_<k>.vtp` (the bodies' "
-                    "rectangles and mesh triangles at their pose) and the collection `paraview.pvd`, from t = 0 of the "
-                    "production run"});
+                    "rectangles and mesh triangles at their pose) and the collection "
+                    "`paraview.pvd`, from t = 0 of the production run"});
       v.key(s.checkpoint_interval,
             {.name = "checkpoint_interval",
              .unit = "s",
