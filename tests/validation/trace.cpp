@@ -8,6 +8,9 @@
 //
 //   demix_trace SCENARIO.toml OUT.csv [--set key=value]...
 //   demix_trace --hertz-table      (e <-> damping of hertz_mindlin, as CSV)
+//   demix_trace --restitution-table [PHASES]
+//                                  (rebound e at PHASES contact phases, default 8,
+//                                   every law, integrator, pair / wall; CSV)
 //
 // The contact is with the second particle if there is one, else with the
 // nearest wall element; its overlap is signed (negative: the gap).
@@ -18,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "collision_phases.hpp"
 #include "demix/contact/hertz_calibration.hpp"
 #include "demix/core/error.hpp"
 #include "demix/engine/simulation.hpp"
@@ -94,9 +98,28 @@ int hertz_table() {
   return 0;
 }
 
+/// The rebound e of every case of validation::phase_cases at `phases`
+/// contact phases, at dt = "auto" and at dt = t_c/20 ... t_c/20.75 (4 x
+/// `phases` collisions), as CSV: the worst and the mean error over them
+/// against the continuous law's e.
+int restitution_table(int phases) {
+  std::printf(
+      "law,integrator,collision,restitution,dt,tc_over_dt,expected,worst_error,mean_error\n");
+  for (bool tc20 : {false, true})
+    for (const validation::PhaseCase& c : validation::phase_cases(tc20)) {
+      const validation::PhaseRun r = validation::restitution_phases(c, phases);
+      std::printf("%s,%s,%s,%g,%s,%.2f,%.6f,%.3e,%.3e\n", c.law.c_str(), c.integrator.c_str(),
+                  c.wall ? "wall" : "pair", c.restitution, tc20 ? "t_c/20" : "auto",
+                  r.contact_time / r.dt, r.expected, r.worst(), r.mean_error());
+    }
+  return 0;
+}
+
 int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc), sets;
   if (args.size() == 1 && args[0] == "--hertz-table") return hertz_table();
+  if (!args.empty() && args[0] == "--restitution-table" && args.size() <= 2)
+    return restitution_table(args.size() == 2 ? std::stoi(args[1]) : 8);
   std::vector<std::string> positional;
   for (std::size_t k = 0; k < args.size(); ++k) {
     if (args[k] == "--set" && k + 1 < args.size())
