@@ -18,7 +18,9 @@
 // this law as implemented (with its clamp at zero force). xi is the
 // tangential spring (integrated slip, kept in the tangent plane, shortened
 // while sliding), exactly as in the paper law; kappa = c_t / c_n (default 2/7,
-// so that the slip of a sphere is damped at the rate of its overlap).
+// so that the slip of a sphere is damped at the rate of its overlap). With
+// params.sampling set, the steps in which a contact starts or ends get
+// the samples of step_edges.hpp (docs/contact-laws.md).
 #pragma once
 
 #include <algorithm>
@@ -26,6 +28,7 @@
 
 #include "demix/contact/contact_state.hpp"
 #include "demix/contact/coulomb.hpp"
+#include "demix/contact/step_edges.hpp"
 
 namespace demix::contact {
 
@@ -35,6 +38,7 @@ struct HertzMindlinParams {
   double damping_n = 0;  ///< zeta_n (dimensionless): c_n = 2 zeta_n sqrt(m* S_n)
   double damping_t = 0;  ///< kappa = c_t / c_n (dimensionless)
   double mu = 0;         ///< Coulomb friction coefficient
+  StepSampling sampling = StepSampling::kUncorrected;  ///< for the edge corrections
 };
 
 /// Effective moduli for two spheres of one material (`wall` = false) or a
@@ -48,17 +52,48 @@ inline HertzMindlinParams hertz_moduli(double youngs_modulus, double poisson_rat
   return p;
 }
 
+/// The normal force (N, >= 0) for normal velocity vn, contact stiffness s_n
+/// (N/m) and damping coefficient c_n (kg/s) at this overlap. With edge
+/// corrections: at first touch (h < -vn dt) the elastic force (as s^{3/2} of
+/// the time s since the touch) and the damping (as s^{1/4}) get their first
+/// samples; at release, the elastic force's last sample before the overlap
+/// closes, if it closes within the next step (step_edges.hpp). The damping
+/// makes the force vanish before that (the clamp), where it has a kink; that
+/// one is left as it falls: its sample would need the force's curvature
+/// over the step, and the release's error is small beside the onset's (docs/
+/// contact-laws.md).
+inline double hertz_normal_force(const HertzMindlinParams& p, const ContactState& s, double vn,
+                                 double s_n, double c_n) {
+  const double elastic = 2.0 / 3.0 * s_n * s.overlap, damping = -c_n * vn;
+  const double f = elastic + damping;
+  // Every candidate computed, one selected: no branch (a vectorised loop).
+  const double approach = -vn * s.dt;                       // m, the approach over one step
+  const double r_on = std::max(1.0, approach / s.overlap);  // 1/x
+  const double onset =
+      edge_pow32(elastic, 1.0 / r_on, r_on) + edge_pow14(damping, 1.0 / r_on, r_on);
+  const double x_off = std::min(1.0, release_time(s.overlap, vn, std::max(0.0, f), s.m_eff, s.dt,
+                                                  p.sampling == StepSampling::kKickDrift) /
+                                         s.dt);
+  const double release = edge_pow32(elastic, x_off, 1.0 / x_off) + damping;
+  const double edge = s.overlap < approach ? onset : (vn > 0.0 && x_off < 1.0 ? release : f);
+  const double out = p.sampling != StepSampling::kUncorrected ? edge : f;
+  return out > 0.0 ? out : 0.0;
+}
+
 /// Evaluates the law for one contact in state s (overlap > 0) and advances its
 /// tangential spring by one time step. Returns the force on i.
-inline ContactForce hertz_mindlin_force(const HertzMindlinParams& p, const ContactState& s,
-                                        Vec3& spring) {
+/// Always inlined: the force pass vectorises its loop over the contacts only
+/// with the law inlined in it (forces.cpp).
+[[gnu::always_inline]] inline ContactForce hertz_mindlin_force(const HertzMindlinParams& p,
+                                                               const ContactState& s,
+                                                               Vec3& spring) {
   const double vn = dot(s.v_rel, s.n);
   const Vec3 vt = s.v_rel - vn * s.n;
 
-  const double a = std::sqrt(s.r_eff * s.overlap);                          // m
-  const double s_n = 2.0 * p.e_star * a;                                    // N/m
-  const double c_n = 2.0 * p.damping_n * std::sqrt(s.m_eff * s_n);          // kg/s
-  const double fn = std::max(0.0, 2.0 / 3.0 * s_n * s.overlap - c_n * vn);  // N
+  const double a = std::sqrt(s.r_eff * s.overlap);                  // m
+  const double s_n = 2.0 * p.e_star * a;                            // N/m
+  const double c_n = 2.0 * p.damping_n * std::sqrt(s.m_eff * s_n);  // kg/s
+  const double fn = hertz_normal_force(p, s, vn, s_n, c_n);         // N
 
   spring = rotate_into_tangent_plane(spring, s.n) + vt * s.dt;
   const double k_t = 8.0 * p.g_star * a;                       // N/m

@@ -11,6 +11,11 @@
 // it is reset so that spring and damping together give the capped force:
 //   xi <- (mu |F_n| / |F_t|) (xi + m* gamma_t v_t / k_t) - m* gamma_t v_t / k_t.
 //
+// With params.sampling set, the steps in which a contact starts or
+// ends get the samples of step_edges.hpp (docs/contact-laws.md): then the
+// normal force differs from LAMMPS's in those steps (LAMMPS samples the
+// edges as they fall).
+//
 // One difference remains, in the engine, not here: demix takes lever arms
 // and contact-point velocities at r - h/2 (the middle of the overlap), LAMMPS
 // at the full radius r; torques differ by a relative h/(2r).
@@ -21,6 +26,7 @@
 
 #include "demix/contact/contact_state.hpp"
 #include "demix/contact/paper_calibration.hpp"
+#include "demix/contact/step_edges.hpp"
 
 namespace demix::contact {
 
@@ -30,17 +36,43 @@ struct HookeParams {
   double gamma_n = 0;  ///< 1/s, normal damping per unit effective mass
   double gamma_t = 0;  ///< 1/s, tangential damping (LAMMPS's NULL: gamma_n / 2)
   double mu = 0;       ///< Coulomb friction coefficient
+  StepSampling sampling = StepSampling::kUncorrected;  ///< for the edge corrections
 };
+
+/// The signed normal force (N) for normal velocity vn = v_rel . n. With edge
+/// corrections: at first touch (h < -vn dt) the spring's kink and the
+/// damping's jump get their first samples; at release, where the overlap
+/// closes (the force, pulling, then jumps to zero), the last samples: the
+/// spring's kink in the last one, the damping's jump over the last two
+/// (step_edges.hpp).
+inline double hooke_normal_force(const HookeParams& p, const ContactState& s, double vn) {
+  const double elastic = p.k_n * s.overlap, damping = -s.m_eff * p.gamma_n * vn;
+  const double f = elastic + damping;
+  // Every candidate computed, one selected: no branch (a vectorised loop).
+  const double approach = -vn * s.dt;  // m, the approach over one step
+  const double x_on = std::min(1.0, s.overlap / std::max(approach, s.overlap));
+  const double onset = edge_kink(elastic, x_on) + edge_jump(damping, x_on);
+  const double x_off =
+      release_time(s.overlap, vn, f, s.m_eff, s.dt, p.sampling == StepSampling::kKickDrift) /
+      s.dt;  // may be inf
+  const double release = (x_off < 1.0 ? edge_kink(elastic, std::min(x_off, 1.0)) : elastic) +
+                         edge_jump_release(damping, x_off);
+  const double edge = s.overlap < approach ? onset : (vn > 0.0 ? release : f);
+  return p.sampling != StepSampling::kUncorrected ? edge : f;
+}
 
 /// Evaluates the law for one contact in state s (overlap > 0) and advances its
 /// tangential spring by one time step. Returns the force on i; out.normal is
 /// the signed normal force (negative when the damping pulls, near the end of
 /// a damped contact).
-inline ContactForce hooke_force(const HookeParams& p, const ContactState& s, Vec3& spring) {
+/// Always inlined: the force pass vectorises its loop over the contacts only
+/// with the law inlined in it (forces.cpp).
+[[gnu::always_inline]] inline ContactForce hooke_force(const HookeParams& p, const ContactState& s,
+                                                       Vec3& spring) {
   const double vn = dot(s.v_rel, s.n);
   const Vec3 vt = s.v_rel - vn * s.n;
 
-  const double fn = p.k_n * s.overlap - s.m_eff * p.gamma_n * vn;
+  const double fn = hooke_normal_force(p, s, vn);
 
   // Shear history: add the slip, then project onto the tangent plane.
   spring += vt * s.dt;

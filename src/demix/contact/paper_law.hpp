@@ -8,6 +8,8 @@
 // the tangential spring: the slip integrated over the contact's life, kept in
 // the current tangent plane. When the Coulomb limit is reached the spring is
 // shortened so that its force alone equals the limit (Cundall & Strack).
+// With params.sampling set, the steps in which a contact starts or
+// ends get the sample of step_edges.hpp (docs/contact-laws.md).
 #pragma once
 
 #include <algorithm>
@@ -15,6 +17,7 @@
 
 #include "demix/contact/contact_state.hpp"
 #include "demix/contact/coulomb.hpp"
+#include "demix/contact/step_edges.hpp"
 
 namespace demix::contact {
 
@@ -24,6 +27,7 @@ struct PaperParams {
   double gamma_n = 0;  ///< 1/s: normal damping per unit effective mass
   double gamma_t = 0;  ///< 1/s: tangential damping per unit effective mass
   double mu = 0;       ///< Coulomb friction coefficient
+  StepSampling sampling = StepSampling::kUncorrected;  ///< for the edge corrections
 };
 
 /// k_n and k_t of the paper from Young's modulus E (Pa) and Poisson's ratio nu.
@@ -35,14 +39,49 @@ inline PaperParams paper_stiffness(double youngs_modulus, double poisson_ratio) 
   return p;
 }
 
+/// The normal force (N, >= 0) for normal velocity vn = v_rel . n: linear in
+/// r_ij h, viscous damping, no tension. With edge corrections: at first touch
+/// (within the last step: h < -vn dt) the spring's kink and the damping's
+/// jump get their first samples (step_edges.hpp); at release, the force's
+/// kink where the clamp sets in, if it falls within the next step, gets its
+/// last sample. The unclamped force f = k_n r_ij h - m_ij gamma_n vn falls at
+/// the rate R = -f' = k_n r_ij v + gamma_n f (f' = k_n r_ij h' + m_ij gamma_n
+/// h'', h' = -v, m_ij h'' = -f), v the separation speed: with kick-drift the
+/// one after this step's kick, vn + dt f / m_ij, constant until the next
+/// force, and the clamp is t = f / R ahead. Gear-6's predicted state moves
+/// smoothly: t is the root of f - R t + f'' t^2 / 2, with f'' = gamma_n R -
+/// k_n r_ij f / m_ij (from m_ij h''' = -f').
+inline double paper_normal_force(const PaperParams& p, const ContactState& s, double vn) {
+  const double elastic = p.k_n * s.r_eff * s.overlap, damping = -s.m_eff * p.gamma_n * vn;
+  const double f = elastic + damping;
+  // Every candidate is computed and one selected: no branch, so that the
+  // force pass's loop stays vectorised.
+  const double approach = -vn * s.dt;  // m, the approach over one step
+  const double x_on = std::min(1.0, s.overlap / std::max(approach, s.overlap));
+  const double onset = edge_kink(elastic, x_on) + edge_jump(damping, x_on);
+  const bool kd = p.sampling == StepSampling::kKickDrift;
+  const double v = kd ? vn + s.dt * f / s.m_eff : vn;
+  const double rate = p.k_n * s.r_eff * v + p.gamma_n * f;  // N/s
+  const double curv = kd ? 0.0 : 0.5 * (p.gamma_n * rate - p.k_n * s.r_eff * f / s.m_eff);
+  const double disc = rate * rate - 4.0 * curv * f;
+  const double t = disc > 0.0 ? 2.0 * f / (rate + std::sqrt(std::max(disc, 0.0))) : f / rate;
+  const double release = edge_kink(f, std::min(1.0, t / s.dt));
+  const bool in_onset = s.overlap<approach, in_release = vn> 0.0 && f > 0.0 && t < s.dt;
+  const double edge = in_onset ? onset : (in_release ? release : f);
+  const double out = p.sampling != StepSampling::kUncorrected ? edge : f;
+  return out > 0.0 ? out : 0.0;
+}
+
 /// Evaluates the law for one contact in state s (overlap > 0) and advances its
 /// tangential spring by one time step. Returns the force on i.
-inline ContactForce paper_force(const PaperParams& p, const ContactState& s, Vec3& spring) {
+/// Always inlined: the force pass vectorises its loop over the contacts only
+/// with the law inlined in it (forces.cpp).
+[[gnu::always_inline]] inline ContactForce paper_force(const PaperParams& p, const ContactState& s,
+                                                       Vec3& spring) {
   const double vn = dot(s.v_rel, s.n);
   const Vec3 vt = s.v_rel - vn * s.n;
 
-  // Normal: linear in r_ij h, viscous damping, no tension.
-  const double fn = std::max(0.0, p.k_n * s.r_eff * s.overlap - s.m_eff * p.gamma_n * vn);
+  const double fn = paper_normal_force(p, s, vn);
 
   // Tangential spring: keep it in the tangent plane, integrate the slip.
   spring = rotate_into_tangent_plane(spring, s.n) + vt * s.dt;

@@ -22,6 +22,13 @@ double sphere_mass(double r, double density) {
 /// tangential force than its centre: 1/m + r^2/I = 3.5/m (I = 2/5 m r^2).
 constexpr double kSlipFactor = 3.5;
 
+/// How the run's integrator samples the forces, for the laws' edge
+/// corrections (contact/step_edges.hpp).
+contact::StepSampling step_sampling(const Scenario& sc) {
+  return sc.simulation.integrator == IntegratorKind::kVerlet ? contact::StepSampling::kKickDrift
+                                                             : contact::StepSampling::kPredicted;
+}
+
 // ---- paper (Dziugys et al. 2005, Eq. 2) ----
 
 void derive_paper(const Scenario& sc, Derived& d) {
@@ -60,6 +67,7 @@ void derive_paper(const Scenario& sc, Derived& d) {
   law.params.gamma_n = d.gamma_n;
   law.params.gamma_t = d.gamma_t;
   law.params.mu = m.friction;
+  law.params.sampling = step_sampling(sc);
   d.law = law;
   d.law_values = {{"k_n", d.k_n, "Pa"},
                   {"k_t", d.k_t, "Pa"},
@@ -88,6 +96,7 @@ void derive_hertz(const Scenario& sc, Derived& d) {
     p->damping_n = zeta;
     p->damping_t = kappa;
     p->mu = m.friction;
+    p->sampling = step_sampling(sc);
   }
   const contact::HertzCollision unit = contact::hertz_collision(zeta);
   d.restitution = unit.restitution;  // the same for every size, speed and wall
@@ -180,7 +189,7 @@ void derive_hooke(const Scenario& sc, Derived& d) {
   d.damping_rate = std::max(c.gamma_n, kSlipFactor * c.gamma_t);
 
   contact::HookeLaw law;
-  law.params = {c.k_n, c.k_t, c.gamma_n, c.gamma_t, sc.material.friction};
+  law.params = {c.k_n, c.k_t, c.gamma_n, c.gamma_t, sc.material.friction, step_sampling(sc)};
   d.law = law;
   d.law_values = {{"k_n", c.k_n, "N/m"},
                   {"k_t", c.k_t, "N/m"},

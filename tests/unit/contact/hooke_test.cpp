@@ -40,7 +40,9 @@ Vec3 lammps_hooke_history(const HookeParams& p, const Vec3& del, double radsum, 
   return del * ccel + fs;
 }
 
-const HookeParams kPeers{5000.0, 2.0 / 7.0 * 5000.0, 795.776, 397.888, 0.5};  // contact.txt
+// contact.txt; the edge corrections off: LAMMPS samples the edges as they fall.
+const HookeParams kPeers{5000.0, 2.0 / 7.0 * 5000.0,        795.776, 397.888,
+                         0.5,    StepSampling::kUncorrected};
 
 TEST(Hooke, MatchesLammpsArithmetic) {
   std::mt19937_64 rng(7);
