@@ -9,6 +9,7 @@
 #include "demix/contact/hertz_calibration.hpp"
 #include "demix/contact/paper_calibration.hpp"
 #include "demix/core/error.hpp"
+#include "demix/scenario/step_calibration.hpp"
 
 namespace demix {
 
@@ -198,6 +199,57 @@ void derive_hooke(const Scenario& sc, Derived& d) {
                   {"mu", sc.material.friction, ""}};
 }
 
+// ---- the normal damping calibrated for the run's integrator and dt ----
+
+/// Above this many steps per reference collision the discretisation's bias
+/// of the mean restitution is below 1e-4 (it falls as dt) and the
+/// calibration is skipped (it would also take long: 16 collisions per try).
+constexpr double kCalibrationMaxSteps = 2000;
+constexpr int kCalibrationPhases = 16;
+
+/// The law's normal damping: gamma_n (paper, hooke, 1/s) or zeta_n
+/// (hertz_mindlin, the same for pairs and walls), and a setter.
+double normal_damping(const contact::ContactLaw& law) {
+  if (const auto* h = std::get_if<contact::HertzMindlinLaw>(&law)) return h->pair_params.damping_n;
+  if (const auto* p = std::get_if<contact::PaperLaw>(&law)) return p->params.gamma_n;
+  return std::get<contact::HookeLaw>(law).params.gamma_n;
+}
+
+void set_normal_damping(contact::ContactLaw& law, double value) {
+  if (auto* h = std::get_if<contact::HertzMindlinLaw>(&law))
+    h->pair_params.damping_n = h->wall_params.damping_n = value;
+  else if (auto* p = std::get_if<contact::PaperLaw>(&law))
+    p->params.gamma_n = value;
+  else
+    std::get<contact::HookeLaw>(law).params.gamma_n = value;
+}
+
+/// The reference collision (two spheres of the reference radius) and its
+/// duration for the continuous law, s. The linear laws' restitution does not
+/// depend on the speed (their equations, discrete ones included, are
+/// homogeneous in it); hertz_mindlin's collision is the one at
+/// contact.impact_velocity, or the one whose largest overlap is
+/// kHertzReferenceOverlap of the reference radius.
+std::pair<ReferenceCollision, double> reference_collision(const Scenario& sc, const Derived& d) {
+  const double r = d.reference_radius, rho = sc.material.density;
+  const double m_eff = 0.5 * sphere_mass(r, rho), r_eff = 0.5 * r;
+  ReferenceCollision c{r, rho, 1.0};
+  const contact::ContactLaw& law = d.law;
+  if (const auto* p = std::get_if<contact::PaperLaw>(&law)) {
+    const double w = contact::paper_frequency(p->params.k_n, r_eff, m_eff);
+    return {c, contact::paper_collision(w, p->params.gamma_n).contact_time};
+  }
+  if (const auto* h = std::get_if<contact::HookeLaw>(&law))
+    return {c, contact::hooke_collision(h->params.k_n, m_eff, h->params.gamma_n).contact_time};
+  const contact::HertzMindlinParams& p = std::get<contact::HertzMindlinLaw>(law).pair_params;
+  const contact::HertzCollision unit = contact::hertz_collision(p.damping_n);
+  c.speed = sc.contact.impact_velocity
+                ? *sc.contact.impact_velocity
+                : contact::hertz_speed_for_length(p.e_star, r_eff, m_eff,
+                                                  kHertzReferenceOverlap * r / unit.max_overlap);
+  return {c, unit.contact_time * contact::hertz_scales(p.e_star, r_eff, m_eff, c.speed).time};
+}
+
 }  // namespace
 
 void derive_law(const Scenario& sc, Derived& d) {
@@ -210,6 +262,33 @@ void derive_law(const Scenario& sc, Derived& d) {
     derive_hooke(sc, d);
   else
     throw InputError(fmt::format("{}: contact.model: unknown model \"{}\"", sc.file, model));
+}
+
+void calibrate_law_for_step(const Scenario& sc, Derived& d) {
+  const double continuous = normal_damping(d.law);
+  if (!(continuous > 0.0)) return;  // undamped: nothing to calibrate
+  const auto [collision, contact_time] = reference_collision(sc, d);
+  if (!(contact_time / d.dt <= kCalibrationMaxSteps)) return;
+  const IntegratorKind integ = sc.simulation.integrator;
+  contact::ContactLaw law = d.law;
+  const auto error = [&](double damping) {  // simulated minus the continuous law's e
+    set_normal_damping(law, damping);
+    return simulated_restitution(law, integ, d.dt, collision, kCalibrationPhases) - d.restitution;
+  };
+  // e falls with the damping. Secant steps from the continuous value; the
+  // discrete error is a few percent of the damping at most.
+  double x0 = continuous, e0 = error(x0);
+  if (!std::isfinite(e0)) return;
+  double x1 = continuous * (1.0 + (e0 > 0.0 ? 0.01 : -0.01)), e1 = error(x1);
+  for (int it = 0; it < 30 && std::abs(e1) > 1e-10 && e1 != e0 && std::isfinite(e1); ++it) {
+    const double x2 = x1 - e1 * (x1 - x0) / (e1 - e0);
+    x0 = x1, e0 = e1;
+    x1 = x2, e1 = error(x1);
+  }
+  if (!(std::isfinite(e1) && std::abs(e1) < 1e-6 && x1 > 0.0)) return;  // keep the continuous one
+  set_normal_damping(d.law, x1);
+  const bool hertz = std::holds_alternative<contact::HertzMindlinLaw>(d.law);
+  d.law_values.push_back({hertz ? "zeta_n_run" : "gamma_n_run", x1, hertz ? "" : "1/s"});
 }
 
 std::string damping_remedy(const Scenario& sc) {

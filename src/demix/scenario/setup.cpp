@@ -289,6 +289,7 @@ Derived derive(const Scenario& sc, const Particles& p) {
         "{}: the contact parameters are out of range ({} = {:.3g} s, damping rate {:.3g} 1/s, dt "
         "= {:.3g} s): check material.youngs_modulus, material.density, the damping and the radii",
         sc.file, d.time_scale_name, d.time_scale, d.damping_rate, d.dt));
+  calibrate_law_for_step(sc, d);  // the damping for this integrator and dt
   constexpr double kMaxSteps = 1e12;
   const std::pair<const char*, double> spans[] = {
       {"simulation.duration", sc.simulation.duration},
