@@ -6,8 +6,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 
+#include "demix/contact/paper_calibration.hpp"
 #include "demix/engine/simulation.hpp"
 #include "demix/io/particle_csv.hpp"
 #include "demix/scenario/setup.hpp"
@@ -32,6 +34,8 @@ Scenario bare(double radius, double restitution) {
 /// 2 v0, the contact starting at `phase` (0..1) of a time step. A small sphere
 /// far away gives the time step of a polydisperse bed (set by the smallest
 /// pair, r_min = r/2, as in the paper: about 40 steps per collision of r).
+/// The velocities are taken once the contact has been over for 10 steps:
+/// Gear-6's corrector still moves them for a few steps after the last force.
 double head_on(const Scenario& sc, double r, double v0, double phase, double dt_scale = 1.0) {
   Particles p;
   p.add(3, 0.5 * r, sc.material.density, {1.0, 1.0, 1.0});
@@ -44,14 +48,16 @@ double head_on(const Scenario& sc, double r, double v0, double phase, double dt_
   const Derived d = derive(s, p);
   Simulation sim(p, make_walls(s), make_config(s, d));
   bool touched = false;
-  for (int k = 0; k < 100000; ++k) {
+  int free_steps = 0;
+  for (int k = 0; k < 100000 && free_steps < 10; ++k) {
     sim.step();
     if (sim.last_forces().contacts() > 0)
-      touched = true;
+      touched = true, free_steps = 0;
     else if (touched)
-      break;
+      ++free_steps;
   }
   EXPECT_TRUE(touched);
+  EXPECT_EQ(free_steps, 10);
   const Particles& q = sim.particles();
   double v1 = 0, v2 = 0;
   for (std::size_t i = 0; i < q.size(); ++i)
@@ -61,42 +67,80 @@ double head_on(const Scenario& sc, double r, double v0, double phase, double dt_
 
 // The conversion from e to gamma_n is exact for the clamped law
 // (tests/unit/contact/paper_calibration_test.cpp); what remains is the time
-// discretisation. The damping force of the linear dashpot jumps at the onset
-// of a contact, which costs first-order accuracy: at the default dt a single
-// collision of a mean pair rebounds within 2 % of e depending on where in a
-// step it starts; averaged over onset phases within 1 %; at dt/4 within 0.5 %
-// (gear6). Velocity Verlet evaluates the damping with the half-step velocity,
-// a first-order bias that grows with the damping: at e = 0.2, 3 % on average
-// and up to 7 % for a single collision.
+// discretisation, whose two first-order errors are corrected: the steps in
+// which a contact starts or ends get the samples of contact/step_edges.hpp,
+// and gamma_n is calibrated for the integrator and dt on this very pair, the
+// reference pair of radius 0.01 m (calibrate_law_for_step, law_setup.cpp).
+// Measured here (dt = t_c/40 of this pair, set by the smallest one): every
+// collision within 1.6e-5 of e, the mean over 8 phases within 1.5e-7 (the
+// calibration makes the mean over its own 16 phases exact), at dt/4 within
+// 2e-8, with either integrator. Before: within 2 % single and 1 % mean with
+// Gear-6, 7 % and 3 % with velocity Verlet (its bias: the damping at the
+// half-step velocity).
 TEST(Collisions, HeadOnPairReboundsWithTheRequestedRestitution) {
   for (double e : {0.2, 0.5, 0.9}) {
     for (auto integ : {IntegratorKind::kGear6, IntegratorKind::kVerlet}) {
       Scenario sc = bare(0.005, e);
       sc.particles.radius_max = 0.015;  // the paper's range: mean radius 0.01 m
       sc.simulation.integrator = integ;
-      const bool gear = integ == IntegratorKind::kGear6;
-      const char* name = gear ? "gear6" : "verlet";
-      const double single = gear ? 0.02 : 0.08, mean = gear ? 0.01 : 0.03,
-                   fine = gear ? 0.005 : 0.01;
+      const char* name = integ == IntegratorKind::kGear6 ? "gear6" : "verlet";
       double sum = 0;
       const int phases = 8;
       for (int k = 0; k < phases; ++k) {
         const double got = head_on(sc, 0.01, 0.1, (k + 0.5) / phases);
-        EXPECT_NEAR(got, e, single * e) << name << " e = " << e << " phase " << k;
+        EXPECT_NEAR(got, e, 5e-5) << name << " e = " << e << " phase " << k;
         sum += got;
       }
-      EXPECT_NEAR(sum / phases, e, mean * e) << name << " e = " << e << ", mean over phases";
-      EXPECT_NEAR(head_on(sc, 0.01, 0.1, 0.3, 0.25), e, fine * e)
-          << name << " e = " << e << ", dt/4";
+      EXPECT_NEAR(sum / phases, e, 1e-6) << name << " e = " << e << ", mean over phases";
+      EXPECT_NEAR(head_on(sc, 0.01, 0.1, 0.3, 0.25), e, 1e-7) << name << " e = " << e << ", dt/4";
     }
   }
 }
 
+/// e of the continuous paper law for a pair of radius r in scenario sc.
+double continuous_pair_restitution(const Scenario& sc, double r) {
+  Particles p;
+  p.add(1, r, sc.material.density, {0.1, 0.1, 0.1});
+  const Derived d = derive(sc, p);
+  return contact::paper_collision(contact::paper_frequency(d.k_n, 0.5 * r, 0.5 * p.mass[0]),
+                                  d.gamma_n)
+      .restitution;
+}
+
+// Pairs smaller and larger than the reference one bounce as the continuous
+// law says (smaller ones more: e depends on the size), though gamma_n was
+// calibrated on the reference pair at another ratio of t_c to dt (here 40,
+// the reference pair's 80 or 27). Measured: within 1.2e-5 (Gear-6) and
+// 1.3e-4 (Verlet, whose bias depends a little on t_c / dt).
+TEST(Collisions, OtherSizesReboundWithTheContinuousLawsRestitution) {
+  for (double e : {0.2, 0.5, 0.9}) {
+    for (auto integ : {IntegratorKind::kGear6, IntegratorKind::kVerlet}) {
+      Scenario sc = bare(0.005, e);
+      sc.particles.radius_max = 0.015;
+      sc.simulation.integrator = integ;
+      const char* name = integ == IntegratorKind::kGear6 ? "gear6" : "verlet";
+      for (double r : {0.005, 0.015}) {
+        const double expected = continuous_pair_restitution(sc, r);
+        for (int k = 0; k < 8; ++k) {
+          const double got = head_on(sc, r, 0.1, (k + 0.5) / 8);
+          EXPECT_NEAR(got, expected, integ == IntegratorKind::kGear6 ? 5e-5 : 3e-4)
+              << name << " e = " << e << " r = " << r << " phase " << k;
+        }
+      }
+    }
+  }
+}
+
+// Undamped (gamma_n = 0: nothing to calibrate), only the edge corrections
+// act: measured within 1e-6 of 1 (before: 2e-3).
 TEST(Collisions, ElasticHeadOnKeepsTheEnergy) {
   Scenario sc = bare(0.005, 1.0);
   sc.particles.radius_max = 0.015;
-  for (double phase : {0.1, 0.6})
-    EXPECT_NEAR(head_on(sc, 0.01, 0.1, phase), 1.0, 1e-3);
+  for (auto integ : {IntegratorKind::kGear6, IntegratorKind::kVerlet}) {
+    sc.simulation.integrator = integ;
+    for (int k = 0; k < 8; ++k)
+      EXPECT_NEAR(head_on(sc, 0.01, 0.1, (k + 0.5) / 8), 1.0, 1e-5) << "phase " << k;
+  }
 }
 
 TEST(Collisions, SphereOnWallReboundsWithTheRequestedRestitution) {
@@ -108,11 +152,13 @@ TEST(Collisions, SphereOnWallReboundsWithTheRequestedRestitution) {
   p.add(1, 0.01, sc.material.density, {0.1, 0.01 + 1e-4, 0.1}, {0, -0.2, 0});
   const Derived d = derive(sc, p);
   Simulation sim(p, make_walls(sc), make_config(sc, d));
-  for (int k = 0; k < 20000; ++k) {
+  int free_steps = 0;  // after the contact, as in head_on()
+  for (int k = 0; k < 20000 && free_steps < 10; ++k) {
     sim.step();
-    if (k > 100 && sim.last_forces().contacts() == 0) break;
+    free_steps = sim.last_forces().contacts() == 0 && k > 100 ? free_steps + 1 : 0;
   }
-  EXPECT_NEAR(sim.particles().v[0].y / 0.2, 0.5, 0.005);
+  EXPECT_EQ(free_steps, 10);
+  EXPECT_NEAR(sim.particles().v[0].y / 0.2, 0.5, 1e-5);  // measured 3e-7 (before: 5e-3)
 }
 
 TEST(Resting, SphereOnTheFloorCarriesItsWeight) {
@@ -128,10 +174,73 @@ TEST(Resting, SphereOnTheFloorCarriesItsWeight) {
   const Particles& q = sim.particles();
   const double weight = q.mass[0] * 9.81;
   const double contact = q.force[0].y + weight;  // force = contact + gravity
-  EXPECT_NEAR(contact, weight, 1e-3 * weight);
+  // At rest after 0.2 s (the damping has taken the oscillation down by
+  // e^-200): measured exactly the weight, and the overlap to 1.1e-11, the
+  // round-off of h = r - y. The edge corrections do not act at rest.
+  EXPECT_NEAR(contact, weight, 1e-9 * weight);
   // ... and the overlap is the paper law's static one, k_n r h = m g.
   const double h = 0.01 - q.x[0].y;
-  EXPECT_NEAR(d.k_n * 0.01 * h, weight, 1e-3 * weight);
+  EXPECT_NEAR(d.k_n * 0.01 * h, weight, 1e-9 * weight);
+}
+
+/// A sphere pressed into the floor to 1.5 times its static overlap h_s and
+/// let go oscillates on the contact without leaving it (undamped paper law):
+/// y(t) = r - h_s - h_s cos(w t) / 2, w^2 = k_n r / m. Returns |y(t_end) -
+/// y(t_end)_exact| with Gear-6 at time step dt, started from the exact scaled
+/// derivatives (the engine's start sets only the second); with `corrected`
+/// false the law's edge corrections are off.
+double gear_oscillation_error(double dt, bool corrected, double* y_end = nullptr) {
+  Scenario sc = bare(0.01, 1.0);
+  sc.material.youngs_modulus = 1e5;  // soft: h_s = 3e-5 m, errors far above round-off
+  sc.simulation.gravity = {0, -9.81, 0};
+  sc.domain.walls[2] = true;
+  sc.simulation.dt = dt;
+  Particles p;
+  p.add(1, 0.01, sc.material.density, {0.1, 0.01, 0.1});
+  Derived d = derive(sc, p);
+  if (!corrected)
+    std::get<contact::PaperLaw>(d.law).params.sampling = contact::StepSampling::kUncorrected;
+  const double r = 0.01, m = p.mass[0], h_s = m * 9.81 / (d.k_n * r);
+  const double w = std::sqrt(d.k_n * r / m);
+  p.x[0].y = r - 1.5 * h_s;
+  Simulation sim(p, make_walls(sc), make_config(sc, d));
+  // The second and fourth derivatives of y at t = 0 (the odd ones vanish):
+  // y2 = h_s w^2 / 2, y4 = -w^2 y2.
+  Particles& q = sim.particles();
+  q.x_deriv[0][0].y = 0.5 * h_s * w * w * dt * dt / 2.0;
+  q.x_deriv[2][0].y = -0.5 * h_s * std::pow(w * dt, 4) / 24.0;
+  const double t_end = 2.0 * (2.0 * std::numbers::pi / w);
+  const auto steps = std::lround(t_end / dt);
+  for (long k = 0; k < steps; ++k)
+    sim.step();
+  const double t = double(steps) * dt;
+  if (y_end) *y_end = q.x[0].y;
+  return std::abs(q.x[0].y - (r - h_s - 0.5 * h_s * std::cos(w * t)));
+}
+
+// The edge corrections act only in the steps in which a contact starts or
+// ends: a contact that lasts is integrated as before, bit for bit, and
+// Gear-6 keeps its fifth order on it (tests/unit/integrate: 4.6 .. 5.4 on
+// the free oscillator).
+TEST(Resting, GearKeepsItsOrderOnALastingContact) {
+  Scenario sc = bare(0.01, 1.0);
+  sc.material.youngs_modulus = 1e5;
+  Particles p;
+  p.add(1, 0.01, sc.material.density, {0.1, 0.1, 0.1});
+  const double t_c = derive(sc, p).contact_time;  // pi / w for the undamped law
+  double y_on = 0, y_off = 0;
+  EXPECT_EQ(gear_oscillation_error(t_c / 20, true, &y_on),
+            gear_oscillation_error(t_c / 20, false, &y_off));
+  EXPECT_EQ(y_on, y_off);
+  // Measured: 4.9e-12, 1.6e-13, 5.2e-15 (orders 4.9, 5.0; 4.6 from t_c/20).
+  const double e1 = gear_oscillation_error(t_c / 40, true);
+  const double e2 = gear_oscillation_error(t_c / 80, true);
+  const double e3 = gear_oscillation_error(t_c / 160, true);
+  EXPECT_GT(std::log2(e1 / e2), 4.6) << e1 << " " << e2;
+  EXPECT_LT(std::log2(e1 / e2), 5.4);
+  EXPECT_GT(std::log2(e2 / e3), 4.6) << e2 << " " << e3;
+  EXPECT_LT(std::log2(e2 / e3), 5.4);
+  EXPECT_GT(e3, 1e-15);  // above round-off
 }
 
 /// Runs the demix binary; returns its exit code.
