@@ -62,11 +62,15 @@ def hooke_collision(k_n, m_eff, gamma_n):
 
 # ---- the cases ----
 
-GEAR_NOTE = ("; tolerance: Gear-6 at t_c/20 keeps the energy of a Hertz impact to a few 1e-4 "
-             "(the force's second derivative is singular at first touch)")
+GEAR_NOTE = ("; tolerance: the target of an elastic collision (issue 9); measured within 5e-6 "
+             "(before the edge corrections of the laws, a few 1e-4: the force's second derivative "
+             "is singular at first touch)")
 JUMP_NOTE = ("; tolerance of the worst phase: the damping force jumps from 0 to m* gamma_n v at "
              "first touch, an error of first order in dt that depends on where the touch falls "
-             "in a step (measured: +-2 % at dt = t_c/35, +-0.5 % at a quarter of that)")
+             "in a step, which the law's edge corrections remove (docs/contact-laws.md); measured "
+             "below 2.2e-4 (before: +-2 % at dt = t_c/35)")
+CALIBRATION_NOTE = ("; tolerance of the mean: the damping is calibrated for the integrator and dt "
+                    "on the reference pair (law_setup.cpp); measured within 3.6e-5 (before: up to 1.6e-3)")
 
 
 def elastic_hertz_checks(ref, src, restitution):
@@ -76,7 +80,7 @@ def elastic_hertz_checks(ref, src, restitution):
         Check("largest overlap", "m", "max_overlap", ref["max_overlap"], 0.002, src),
         Check("largest normal force", "N", "max_force", ref["max_force"], 0.002, src),
         Check("contact duration", "s", "contact_time", ref["contact_time"], 0.002, src),
-        Check("restitution", "", restitution, 1.0, 1e-3, "elastic: e = 1" + GEAR_NOTE, True),
+        Check("restitution", "", restitution, 1.0, 1e-4, "elastic: e = 1" + GEAR_NOTE, True),
     ]
 
 
@@ -102,19 +106,20 @@ def chung_ooi_2(sc):
 HERTZ_E_SOURCE = ("Chung & Ooi (2011) test 3: output e = input e (the law is calibrated for e "
                   "exactly, hertz_calibration.hpp)")
 HERTZ_ONSET_NOTE = ("; tolerance: the Hertz damping force grows as h^(1/4) v from first touch, "
-                    "so the result depends a little on where the touch falls in a step (the worst "
-                    "of 16 phases: hertz_phases)")
+                    "so the result depends on where the touch falls in a step; the law's edge "
+                    "corrections remove most of it: measured below 1.2e-4 (the worst of 16 phases: "
+                    "hertz_phases; before: 2.4e-3)")
 
 
 def restitution_wall(sc):
     e = sc.material["restitution"]
-    return [Check("restitution", "", "restitution_wall", e, 0.005, HERTZ_E_SOURCE + HERTZ_ONSET_NOTE)]
+    return [Check("restitution", "", "restitution_wall", e, 5e-4, HERTZ_E_SOURCE + HERTZ_ONSET_NOTE)]
 
 
 def hertz_phases(sc):
     e = sc.material["restitution"]
-    return [Check("restitution", "", "restitution_wall", e, 0.002, HERTZ_E_SOURCE),
-            Check("restitution", "", "restitution_wall", e, 0.005,
+    return [Check("restitution", "", "restitution_wall", e, 1e-4, HERTZ_E_SOURCE),
+            Check("restitution", "", "restitution_wall", e, 5e-4,
                   HERTZ_E_SOURCE + HERTZ_ONSET_NOTE, aggregate="worst")]
 
 
@@ -134,8 +139,8 @@ def rolling(sc):
 
 def restitution_phases(sc, measure, src):
     e = sc.material["restitution"]
-    return [Check("restitution", "", measure, e, 0.005, src),
-            Check("restitution", "", measure, e, 0.03, src + JUMP_NOTE, aggregate="worst")]
+    return [Check("restitution", "", measure, e, 1e-4, src + CALIBRATION_NOTE),
+            Check("restitution", "", measure, e, 1e-3, src + JUMP_NOTE, aggregate="worst")]
 
 
 def paper_pair(sc):
@@ -153,10 +158,11 @@ def paper_wall(sc):
 
 def paper_elastic(sc):
     src = "e = 1 (gamma_n = gamma_t = 0), frictionless: energy is kept"
-    note = ("; tolerance of the worst phase: the elastic force kinks at first touch "
-            "(measured: +-0.6 % at t_c/20, +-0.002 % at t_c/80)")
-    return [Check("kinetic energy after / before", "", "energy_ratio", 1.0, 0.005, src, True),
-            Check("kinetic energy after / before", "", "energy_ratio", 1.0, 0.015, src + note,
+    note = ("; tolerance of the worst phase: the elastic force kinks at first touch and at release, "
+            "which the law's edge corrections take into account: measured within 8.1e-5 (before: "
+            "+-0.6 % at t_c/20); the target for e is 1e-4, 2e-4 for e^2")
+    return [Check("kinetic energy after / before", "", "energy_ratio", 1.0, 1e-4, src, True),
+            Check("kinetic energy after / before", "", "energy_ratio", 1.0, 2e-4, src + note,
                   True, aggregate="worst")]
 
 
@@ -169,8 +175,8 @@ def hooke(sc, wall):
            f"(r = {p['radius']} m: e = {ref['restitution']:.3f}, t_c = {ref['contact_time']:.4g} s)")
     measure = "restitution_wall" if wall else "restitution_pair"
     return [
-        Check("restitution", "", measure, ref["restitution"], 0.005, src),
-        Check("restitution", "", measure, ref["restitution"], 0.03, src + JUMP_NOTE,
+        Check("restitution", "", measure, ref["restitution"], 2e-4, src + CALIBRATION_NOTE),
+        Check("restitution", "", measure, ref["restitution"], 1e-3, src + JUMP_NOTE,
               aggregate="worst"),
         Check("contact duration", "s", "contact_time", ref["contact_time"], 0.002, src),
     ]
