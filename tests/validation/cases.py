@@ -107,7 +107,7 @@ HERTZ_E_SOURCE = ("Chung & Ooi (2011) test 3: output e = input e (the law is cal
                   "exactly, hertz_calibration.hpp)")
 HERTZ_ONSET_NOTE = ("; tolerance: the Hertz damping force grows as h^(1/4) v from first touch, "
                     "so the result depends on where the touch falls in a step; the law's edge "
-                    "corrections remove most of it: measured below 1.2e-4 (the worst of 16 phases: "
+                    "corrections remove most of it: measured within 1.2e-4 (the worst of 16 phases: "
                     "hertz_phases; before: 2.4e-3)")
 
 
@@ -159,7 +159,7 @@ def paper_wall(sc):
 def paper_elastic(sc):
     src = "e = 1 (gamma_n = gamma_t = 0), frictionless: energy is kept"
     note = ("; tolerance of the worst phase: the elastic force kinks at first touch and at release, "
-            "which the law's edge corrections take into account: measured within 8.1e-5 (before: "
+            "which the law's edge corrections take into account: measured within 8.5e-5 (before: "
             "+-0.6 % at t_c/20); the target for e is 1e-4, 2e-4 for e^2")
     return [Check("kinetic energy after / before", "", "energy_ratio", 1.0, 1e-4, src, True),
             Check("kinetic energy after / before", "", "energy_ratio", 1.0, 2e-4, src + note,

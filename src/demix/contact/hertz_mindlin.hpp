@@ -25,6 +25,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "demix/contact/contact_state.hpp"
 #include "demix/contact/coulomb.hpp"
@@ -67,14 +68,20 @@ inline double hertz_normal_force(const HertzMindlinParams& p, const ContactState
   const double elastic = 2.0 / 3.0 * s_n * s.overlap, damping = -c_n * vn;
   const double f = elastic + damping;
   // Every candidate computed, one selected: no branch (a vectorised loop).
-  const double approach = -vn * s.dt;                       // m, the approach over one step
-  const double r_on = std::max(1.0, approach / s.overlap);  // 1/x
-  const double onset =
-      edge_pow32(elastic, 1.0 / r_on, r_on) + edge_pow14(damping, 1.0 / r_on, r_on);
-  const double x_off = std::min(1.0, release_time(s.overlap, vn, std::max(0.0, f), s.m_eff, s.dt,
-                                                  p.sampling == StepSampling::kKickDrift) /
-                                         s.dt);
-  const double release = edge_pow32(elastic, x_off, 1.0 / x_off) + damping;
+  // The forces at the overlap of one step, d: g / x^p = a (d)^p of the edge's
+  // terms, with d = u dt at first touch (the approach of one step) and
+  // d = h / x at release.
+  const auto at = [&](double d, double speed) {  // {elastic, damping} at overlap d
+    const double a = std::sqrt(s.r_eff * d), sn = 2.0 * p.e_star * a;
+    return std::pair{2.0 / 3.0 * sn * d, 2.0 * p.damping_n * std::sqrt(s.m_eff * sn) * speed};
+  };
+  const double approach = -vn * s.dt;  // m, the approach over one step
+  const double x_on = std::min(1.0, s.overlap / std::max(approach, s.overlap));
+  const auto [e_on, d_on] = at(std::max(approach, s.overlap), -vn);
+  const double onset = hurwitz_w32(x_on) * e_on + hurwitz_w14(x_on) * d_on;
+  const double x_off = std::min(1.0, release_steps(s.overlap, vn, std::max(0.0, f), 1.0 / s.m_eff,
+                                                   s.dt, p.sampling == StepSampling::kKickDrift));
+  const double release = hurwitz_w32(x_off) * at(s.overlap / x_off, vn).first + damping;
   const double edge = s.overlap < approach ? onset : (vn > 0.0 && x_off < 1.0 ? release : f);
   const double out = p.sampling != StepSampling::kUncorrected ? edge : f;
   return out > 0.0 ? out : 0.0;

@@ -52,9 +52,8 @@ inline double hooke_normal_force(const HookeParams& p, const ContactState& s, do
   const double approach = -vn * s.dt;  // m, the approach over one step
   const double x_on = std::min(1.0, s.overlap / std::max(approach, s.overlap));
   const double onset = edge_kink(elastic, x_on) + edge_jump(damping, x_on);
-  const double x_off =
-      release_time(s.overlap, vn, f, s.m_eff, s.dt, p.sampling == StepSampling::kKickDrift) /
-      s.dt;  // may be inf
+  const double x_off = release_steps(s.overlap, vn, f, 1.0 / s.m_eff, s.dt,
+                                     p.sampling == StepSampling::kKickDrift);  // may be inf
   const double release = (x_off < 1.0 ? edge_kink(elastic, std::min(x_off, 1.0)) : elastic) +
                          edge_jump_release(damping, x_off);
   const double edge = s.overlap < approach ? onset : (vn > 0.0 ? release : f);

@@ -54,19 +54,26 @@ inline PaperParams paper_stiffness(double youngs_modulus, double poisson_ratio) 
 inline double paper_normal_force(const PaperParams& p, const ContactState& s, double vn) {
   const double elastic = p.k_n * s.r_eff * s.overlap, damping = -s.m_eff * p.gamma_n * vn;
   const double f = elastic + damping;
-  // Every candidate is computed and one selected: no branch, so that the
-  // force pass's loop stays vectorised.
+  // Every candidate is computed and one selected (three divisions):
+  // no branch, so that the force pass's loop stays vectorised.
   const double approach = -vn * s.dt;  // m, the approach over one step
   const double x_on = std::min(1.0, s.overlap / std::max(approach, s.overlap));
   const double onset = edge_kink(elastic, x_on) + edge_jump(damping, x_on);
   const bool kd = p.sampling == StepSampling::kKickDrift;
-  const double v = kd ? vn + s.dt * f / s.m_eff : vn;
+  const double inv_m = 1.0 / s.m_eff;
+  const double v = kd ? vn + s.dt * f * inv_m : vn;
   const double rate = p.k_n * s.r_eff * v + p.gamma_n * f;  // N/s
-  const double curv = kd ? 0.0 : 0.5 * (p.gamma_n * rate - p.k_n * s.r_eff * f / s.m_eff);
-  const double disc = rate * rate - 4.0 * curv * f;
-  const double t = disc > 0.0 ? 2.0 * f / (rate + std::sqrt(std::max(disc, 0.0))) : f / rate;
-  const double release = edge_kink(f, std::min(1.0, t / s.dt));
-  const bool in_onset = s.overlap<approach, in_release = vn> 0.0 && f > 0.0 && t < s.dt;
+  // Steps to the clamp: q = f / (rate dt); with Gear-6 refined by the
+  // curvature, the root of f - rate t + curv t^2 = 0 to second order,
+  // t = f/rate + curv f^2/rate^3 (taken only within two steps of the clamp,
+  // q < 2, where the series holds).
+  const double curv = kd ? 0.0 : 0.5 * (p.gamma_n * rate - p.k_n * s.r_eff * f * inv_m);
+  const double inv = 1.0 / (rate * s.dt), q = f * inv;
+  const double x_series = q * (1.0 + curv * q * s.dt * s.dt * inv);
+  const double x_off = q < 2.0 ? x_series : INFINITY;
+  const double release = edge_kink(f, std::min(1.0, x_off));
+  const bool in_onset = s.overlap < approach;
+  const bool in_release = vn > 0.0 && f > 0.0 && x_off < 1.0;
   const double edge = in_onset ? onset : (in_release ? release : f);
   const double out = p.sampling != StepSampling::kUncorrected ? edge : f;
   return out > 0.0 ? out : 0.0;

@@ -113,17 +113,21 @@ inline double edge_jump_release(double g, double x) {
   return g * (x < 1.0 ? 1.5 * x : (x < 2.0 ? 2.0 - 0.5 * x : 1.0));
 }
 
-/// Time (s) until the overlap h > 0 closes at separation speed v = v_n > 0,
-/// for a contact whose own force f (N, along n) accelerates the separation at
-/// f / m*: with kick-drift, the drift at the velocity after this step's
-/// kick, h / (v + dt f / m*); else the root of h = v t + f t^2 / (2 m*).
-/// Infinite if the pair does not separate.
-inline double release_time(double h, double v, double f, double m_eff, double dt, bool kick_drift) {
-  const double a = f / m_eff;
-  const double drift = v + dt * a, disc = v * v + 2.0 * a * h;
-  const double t_drift = drift > 0.0 ? h / drift : INFINITY;
-  const double t_smooth = disc > 0.0 ? 2.0 * h / (v + std::sqrt(std::max(disc, 0.0))) : INFINITY;
-  return kick_drift ? t_drift : t_smooth;
+/// Steps (of dt) until the overlap h > 0 closes at separation speed v = v_n >
+/// 0, for a contact whose own force f (N, along n) accelerates the separation
+/// at a = f inv_m (inv_m = 1/m*), to second order in a: with kick-drift, the
+/// drift at the velocity after this step's kick, h / (v + dt a) = q (1 - a dt
+/// / v + ...); else at constant acceleration, the root of h = v t + a t^2/2,
+/// t = (h/v) (1 - a h / (2 v^2) + ...), q = h / (v dt) the steps at speed v.
+/// Infinite beyond two steps (q >= 2, where no edge is near and the series
+/// would not hold). One division: the law is evaluated for every contact.
+inline double release_steps(double h, double v, double f, double inv_m, double dt,
+                            bool kick_drift) {
+  const double a = f * inv_m;
+  const double inv = 1.0 / (v * dt), q = h * inv;
+  const double rel = kick_drift ? a * dt * dt * inv : 0.5 * a * h * dt * dt * inv * inv;
+  const double x = q * (1.0 - rel + (kick_drift ? rel * rel : 0.0));
+  return q < 2.0 && rel < 0.5 ? x : INFINITY;
 }
 
 }  // namespace demix::contact

@@ -69,15 +69,25 @@ TEST(StepEdges, AJumpAtReleaseIsSharedContinuouslyByTheLastTwoSamples) {
   EXPECT_EQ(edge_jump_release(1.0, INFINITY), 1.0);
 }
 
-TEST(StepEdges, ReleaseTime) {
-  const double h = 1e-5, v = 0.2, m = 1e-3, dt = 1e-4;
+TEST(StepEdges, ReleaseSteps) {
+  const double h = 1e-5, v = 0.2, m = 1e-3, dt = 1e-4;  // half a step at speed v
   for (double f : {-0.5, 0.0, 0.3}) {
-    const double t = release_time(h, v, f, m, dt, false);
-    EXPECT_NEAR(h - v * t - 0.5 * f / m * t * t, 0.0, 1e-18) << f;  // constant acceleration
-    EXPECT_DOUBLE_EQ(release_time(h, v, f, m, dt, true), h / (v + dt * f / m));  // drift
+    const double a = f / m;
+    // Constant acceleration, to second order: h = v t + a t^2 / 2 + O(a^2).
+    const double t = release_steps(h, v, f, 1.0 / m, dt, false) * dt;
+    EXPECT_NEAR(h - v * t - 0.5 * a * t * t, 0.0, 2.0 * h * std::pow(a * h / (v * v), 2) + 1e-20)
+        << f;
+    // Kick-drift: the drift at the velocity after the kick, h / (v + a dt), to
+    // second order in a dt / v.
+    const double exact = h / ((v + dt * a) * dt);
+    EXPECT_NEAR(release_steps(h, v, f, 1.0 / m, dt, true), exact,
+                2.0 * exact * std::pow(std::abs(a * dt / v), 3) + 1e-15)
+        << f;
   }
-  EXPECT_EQ(release_time(h, v, -1e3, m, dt, false), INFINITY);  // turns back before h = 0
-  EXPECT_EQ(release_time(h, v, -1e3, m, dt, true), INFINITY);
+  // No edge within two steps: far, or pulled back before the overlap closes.
+  EXPECT_GE(release_steps(5e-5, v, 0.0, 1.0 / m, dt, false), 2.0);
+  EXPECT_GE(release_steps(h, v, -1e3, 1.0 / m, dt, false), 2.0);
+  EXPECT_GE(release_steps(h, v, -1e3, 1.0 / m, dt, true), 2.0);
 }
 
 ContactState state(double h, double vn, double dt = 1e-5) {
@@ -166,7 +176,7 @@ TEST(StepEdges, HookeAwayFromAnEdgeIsLammpsAndAtRestUntouched) {
   // At the release the damping's jump is shared: 3x/2 of it in the last sample.
   const double v = 0.5, h = 0.4 * v * 1e-5;
   const double x =
-      release_time(h, v, 5000.0 * h - 1.5e-3 * 795.776 * v, 1.5e-3, 1e-5, false) / 1e-5;
+      release_steps(h, v, 5000.0 * h - 1.5e-3 * 795.776 * v, 1.0 / 1.5e-3, 1e-5, false);
   EXPECT_NEAR(hooke_normal_force(p, state(h, v), v),
               5000.0 * h * (1 + x) / 2 - 1.5 * x * 1.5e-3 * 795.776 * v, 1e-12);
 }
