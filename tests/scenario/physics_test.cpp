@@ -132,7 +132,7 @@ TEST(Collisions, OtherSizesReboundWithTheContinuousLawsRestitution) {
 }
 
 // Undamped (gamma_n = 0: nothing to calibrate), only the edge corrections
-// act: measured within 1e-6 of 1 (before: 2e-3).
+// act: measured within 2.6e-6 of 1 (the tolerance before: 1e-3).
 TEST(Collisions, ElasticHeadOnKeepsTheEnergy) {
   Scenario sc = bare(0.005, 1.0);
   sc.particles.radius_max = 0.015;
@@ -158,7 +158,7 @@ TEST(Collisions, SphereOnWallReboundsWithTheRequestedRestitution) {
     free_steps = sim.last_forces().contacts() == 0 && k > 100 ? free_steps + 1 : 0;
   }
   EXPECT_EQ(free_steps, 10);
-  EXPECT_NEAR(sim.particles().v[0].y / 0.2, 0.5, 1e-5);  // measured 3e-7 (before: 5e-3)
+  EXPECT_NEAR(sim.particles().v[0].y / 0.2, 0.5, 1e-5);  // measured 4.4e-7 (tolerance before: 5e-3)
 }
 
 TEST(Resting, SphereOnTheFloorCarriesItsWeight) {
