@@ -5,16 +5,21 @@
 //   demix validate SCENARIO.toml [--set k=v]...
 //   demix resume DIR [--threads N] [--quiet]
 //   demix paper [--out DIR] [--quick] [--quiet] [--overwrite | --resume] [--set k=v]...
+//               (continues the folder's study, or leaves a complete one alone)
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 
 #include "demix/core/error.hpp"
+#include "demix/io/atomic_file.hpp"
 #include "demix/run/paper_study.hpp"
 #include "demix/run/runner.hpp"
+#include "demix/scenario/scenario_doc.hpp"
 #include "demix/scenario/scenario_json.hpp"
 #include "demix/scenario/setup.hpp"
 #include "demix/scenario/toml_reader.hpp"
@@ -32,8 +37,9 @@ std::string fs_self() {
 
 int validate(const std::string& file, const std::vector<std::string>& sets) {
   const Scenario sc = read_scenario_file(file, sets);
-  const Particles p = make_particles(sc);
-  const Derived d = derive(sc, p);
+  const Prepared prepared = prepare(sc);  // everything run checks before its first step
+  const Particles& p = prepared.particles;
+  const Derived& d = prepared.derived;
   fmt::print("scenario      {}\n", file);
   fmt::print("particles     {} (radius {:.4g} .. {:.4g} m){}\n", p.size(), d.radius_min,
              d.radius_max,
@@ -43,7 +49,7 @@ int validate(const std::string& file, const std::vector<std::string>& sets) {
   for (const LawValue& v : d.law_values)
     law += fmt::format("{}{} = {:.6g}{}{}", law.empty() ? "" : ", ", v.name, v.value,
                        v.unit.empty() ? "" : " ", v.unit);
-  fmt::print("contact law   {}: {}\n", sc.contact.model, law);
+  fmt::print("contact law   {}: {}\n", contact::law_name(d.law), law);
   fmt::print("restitution   e = {:.6g} for a pair of radius {:.4g} m\n", d.restitution,
              d.reference_radius);
   fmt::print("contact time  t_c = {:.6g} s (shortest)\n", d.contact_time);
@@ -59,9 +65,30 @@ int validate(const std::string& file, const std::vector<std::string>& sets) {
   fmt::print("memory        about {:.1f} MB\n", double(d.memory_bytes) / 1e6);
   fmt::print("resolved scenario and derived values:\n");
   Json j = Json::object();
+  j["scenario_file"] = sc.file;
   j["scenario"] = scenario_json(sc);
   j["derived"] = derived_json(d);
   fmt::print("{}", j.dump());
+  return kExitOk;
+}
+
+/// Rewrites the generated key tables of each document (scenario_doc.hpp).
+int update_key_tables(const std::vector<std::string>& docs) {
+  for (const std::string& doc : docs) {
+    std::ifstream in(doc, std::ios::binary);
+    if (!in) throw InputError(fmt::format("{}: cannot read the document", doc));
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::vector<std::string> tables;
+    std::string updated;
+    try {
+      updated = with_key_tables(text, &tables);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(fmt::format("{}: {}", doc, e.what()));
+    }
+    if (updated != text) write_file_atomically(doc, updated);
+    fmt::print("{}: {} key tables, {}\n", doc, tables.size(),
+               updated == text ? "up to date" : "updated");
+  }
   return kExitOk;
 }
 
@@ -85,6 +112,78 @@ int resume(const std::string& dir, const RunOptions& opt) {
   return kExitOk;
 }
 
+/// `demix run`, filling file, sets and opt.
+CLI::App* add_run(CLI::App& app, std::string& file, std::vector<std::string>& sets,
+                  RunOptions& opt) {
+  CLI::App* cmd = app.add_subcommand("run", "Run a scenario");
+  cmd->add_option("scenario", file, "Scenario file (TOML)")->required();
+  cmd->add_option("--out", opt.out_dir, "Output folder (default: the scenario's output.dir)");
+  cmd->add_option("--set", sets, "Override a scenario key: section.key=value (repeatable)");
+  cmd->add_option("--threads", opt.threads, "OpenMP threads (default: all cores)")
+      ->check(CLI::Range(1, 1024));
+  cmd->add_flag("--quiet", opt.quiet, "No progress display");
+  cmd->add_flag("--overwrite", opt.overwrite,
+                "Replace the outputs of an earlier run in the folder");
+  return cmd;
+}
+
+CLI::App* add_resume(CLI::App& app, std::string& dir, RunOptions& opt) {
+  CLI::App* cmd = app.add_subcommand(
+      "resume", "Continue a stopped or killed run from its latest checkpoint, to the same end");
+  cmd->add_option("dir", dir, "The run's output folder")->required();
+  cmd->add_option("--threads", opt.threads, "OpenMP threads (default: all cores)")
+      ->check(CLI::Range(1, 1024));
+  cmd->add_flag("--quiet", opt.quiet, "No progress display");
+  return cmd;
+}
+
+/// `demix paper`; once parsed, paper.given says which study options were given.
+CLI::App* add_paper(CLI::App& app, PaperStudyOptions& paper) {
+  paper.study.scenario = DEMIX_SOURCE_DIR "/scenarios/paper.toml";
+  paper.figures_script = DEMIX_SOURCE_DIR "/tools/paper_figures.py";
+  CLI::App* cmd = app.add_subcommand(
+      "paper",
+      "Run the paper's study (mu = 0.2, 0.5, 0.8), draw its figures and report; continue the "
+      "folder's study if it holds one, do nothing if it is complete");
+  cmd->add_option("--out", paper.out_dir, "Output folder")->capture_default_str();
+  CLI::Option* scenario =
+      cmd->add_option("--scenario", paper.study.scenario, "The study's scenario")
+          ->capture_default_str();
+  CLI::Option* quick = cmd->add_flag("--quick", paper.study.quick,
+                                     "A short study for a first look (10 s of stirring per run)");
+  CLI::Option* sets = cmd->add_option("--set", paper.study.overrides,
+                                      "Override a scenario key in every run (repeatable)");
+  cmd->add_flag("--quiet", paper.quiet, "No progress display");
+  CLI::Option* overwrite = cmd->add_flag("--overwrite", paper.overwrite,
+                                         "Replace whatever the folder holds with a new study");
+  cmd->add_flag("--resume", paper.resume,
+                "Continue the folder's study with the options it was started with (recorded in "
+                "study.json)")
+      ->excludes(overwrite);
+  cmd->callback([&paper, scenario, quick, sets] {
+    paper.given = {scenario->count() > 0, quick->count() > 0, sets->count() > 0};
+  });
+  return cmd;
+}
+
+/// Runs a command, its errors turned into messages and exit codes.
+template <class Command>
+int guarded(Command&& command) {
+  try {
+    return command();
+  } catch (const InputError& e) {
+    fmt::print(stderr, "error: {}\n{}", e.what(), e.excerpt());
+    return kExitBadInput;
+  } catch (const RunError& e) {
+    // 128 + a signal: a polite stop (SIGINT, SIGTERM), not an error.
+    fmt::print(stderr, "{}: {}\n", e.exit_code() > 128 ? "stopped" : "error", e.what());
+    return e.exit_code();
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return kExitFailure;
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -95,51 +194,22 @@ int main(int argc, char** argv) {
   std::string file;
   std::vector<std::string> sets;
   RunOptions opt;
-
-  CLI::App* run_cmd = app.add_subcommand("run", "Run a scenario");
-  run_cmd->add_option("scenario", file, "Scenario file (TOML)")->required();
-  run_cmd->add_option("--out", opt.out_dir, "Output folder (default: the scenario's output.dir)");
-  run_cmd->add_option("--set", sets, "Override a scenario key: section.key=value (repeatable)");
-  run_cmd->add_option("--threads", opt.threads, "OpenMP threads (default: all cores)")
-      ->check(CLI::Range(1, 1024));
-  run_cmd->add_flag("--quiet", opt.quiet, "No progress display");
-  run_cmd->add_flag("--overwrite", opt.overwrite,
-                    "Replace the outputs of an earlier run in the folder");
+  CLI::App* run_cmd = add_run(app, file, sets, opt);
 
   CLI::App* validate_cmd =
       app.add_subcommand("validate", "Check a scenario and print what it resolves to");
-  validate_cmd->add_option("scenario", file, "Scenario file (TOML)")->required();
+  validate_cmd->add_option("scenario", file, "Scenario file (TOML)");
   validate_cmd->add_option("--set", sets,
                            "Override a scenario key: section.key=value (repeatable)");
+  // For maintainers, not listed: regenerate the key tables of the documents
+  // (docs/scenario.md, docs/contact-laws.md) from the scenario's description.
+  std::vector<std::string> key_table_docs;
+  validate_cmd->add_option("--update-key-tables", key_table_docs)->group("");
 
   std::string resume_dir;
-  CLI::App* resume_cmd = app.add_subcommand(
-      "resume", "Continue a stopped or killed run from its latest checkpoint, to the same end");
-  resume_cmd->add_option("dir", resume_dir, "The run's output folder")->required();
-  resume_cmd->add_option("--threads", opt.threads, "OpenMP threads (default: all cores)")
-      ->check(CLI::Range(1, 1024));
-  resume_cmd->add_flag("--quiet", opt.quiet, "No progress display");
-
+  CLI::App* resume_cmd = add_resume(app, resume_dir, opt);
   PaperStudyOptions paper;
-  paper.scenario = DEMIX_SOURCE_DIR "/scenarios/paper.toml";
-  paper.figures_script = DEMIX_SOURCE_DIR "/tools/paper_figures.py";
-  CLI::App* paper_cmd = app.add_subcommand(
-      "paper", "Run the paper's study (mu = 0.2, 0.5, 0.8), draw its figures and report");
-  paper_cmd->add_option("--out", paper.out_dir, "Output folder")->capture_default_str();
-  paper_cmd->add_option("--scenario", paper.scenario, "The study's scenario")
-      ->capture_default_str();
-  paper_cmd->add_flag("--quick", paper.quick,
-                      "A short study for a first look (10 s of stirring per run)");
-  paper_cmd->add_option("--set", paper.overrides,
-                        "Override a scenario key in every run (repeatable)");
-  paper_cmd->add_flag("--quiet", paper.quiet, "No progress display");
-  CLI::Option* paper_overwrite = paper_cmd->add_flag("--overwrite", paper.overwrite,
-                                                     "Replace the outputs of an earlier study");
-  paper_cmd
-      ->add_flag("--resume", paper.resume,
-                 "Continue a stopped or killed study from its runs' latest checkpoints "
-                 "(give the same options as the first time)")
-      ->excludes(paper_overwrite);
+  CLI::App* paper_cmd = add_paper(app, paper);
 
   try {
     app.parse(argc, argv);
@@ -152,24 +222,20 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   }
 
-  try {
+  return guarded([&] {
     if (*run_cmd) return run(file, sets, opt);
+    if (*validate_cmd && !key_table_docs.empty()) return update_key_tables(key_table_docs);
+    if (*validate_cmd && file.empty()) {
+      fmt::print(stderr,
+                 "validate: a scenario file is required\nRun with --help for more information.\n");
+      return int(kExitBadInput);
+    }
     if (*validate_cmd) return validate(file, sets);
     if (*resume_cmd) return resume(resume_dir, opt);
     if (*paper_cmd) {
       paper.executable = fs_self();
       return run_paper_study(paper);
     }
-  } catch (const InputError& e) {
-    fmt::print(stderr, "error: {}\n", e.what());
-    return kExitBadInput;
-  } catch (const RunError& e) {
-    // 128 + a signal: a polite stop (SIGINT, SIGTERM), not an error.
-    fmt::print(stderr, "{}: {}\n", e.exit_code() > 128 ? "stopped" : "error", e.what());
-    return e.exit_code();
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "error: {}\n", e.what());
-    return kExitFailure;
-  }
-  return kExitFailure;
+    return int(kExitFailure);
+  });
 }

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <optional>
 #include <sstream>
 
 #include "demix/contact/paper_calibration.hpp"
@@ -19,6 +20,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
+/// A value of the law as set up (the continuous law's: the value run with
+/// the damping calibrated for the step is "<name>_run").
+double law_value(const Derived& d, const char* name) {
+  const std::optional<double> v = d.law_value(name);
+  EXPECT_TRUE(v.has_value()) << name;
+  return v.value_or(NAN);
+}
+
 /// Scenario defaults (the paper's material) with one size of sphere, no
 /// gravity and no walls.
 Scenario bare(double radius, double restitution) {
@@ -26,7 +35,7 @@ Scenario bare(double radius, double restitution) {
   sc.simulation.gravity = {};
   sc.domain.walls.fill(false);
   sc.particles.radius_min = sc.particles.radius_max = radius;
-  sc.material.restitution = restitution;
+  sc.contact.settings<contact::PaperLaw>().restitution = restitution;
   return sc;
 }
 
@@ -70,7 +79,7 @@ double head_on(const Scenario& sc, double r, double v0, double phase, double dt_
 // discretisation, whose two first-order errors are corrected: the steps in
 // which a contact starts or ends get the samples of contact/step_edges.hpp,
 // and gamma_n is calibrated for the integrator and dt on this very pair, the
-// reference pair of radius 0.01 m (calibrate_law_for_step, law_setup.cpp).
+// reference pair of radius 0.01 m (calibrate_for_step, scenario/step_calibration.cpp).
 // Measured here (dt = t_c/40 of this pair, set by the smallest one): every
 // collision within 1.6e-5 of e, the mean over 8 phases within 1.5e-7 (the
 // calibration makes the mean over its own 16 phases exact), at dt/4 within
@@ -102,8 +111,9 @@ double continuous_pair_restitution(const Scenario& sc, double r) {
   Particles p;
   p.add(1, r, sc.material.density, {0.1, 0.1, 0.1});
   const Derived d = derive(sc, p);
-  return contact::paper_collision(contact::paper_frequency(d.k_n, 0.5 * r, 0.5 * p.mass[0]),
-                                  d.gamma_n)
+  return contact::paper_collision(
+             contact::paper_frequency(law_value(d, "k_n"), 0.5 * r, 0.5 * p.mass[0]),
+             law_value(d, "gamma_n"))
       .restitution;
 }
 
@@ -180,7 +190,7 @@ TEST(Resting, SphereOnTheFloorCarriesItsWeight) {
   EXPECT_NEAR(contact, weight, 1e-9 * weight);
   // ... and the overlap is the paper law's static one, k_n r h = m g.
   const double h = 0.01 - q.x[0].y;
-  EXPECT_NEAR(d.k_n * 0.01 * h, weight, 1e-9 * weight);
+  EXPECT_NEAR(law_value(d, "k_n") * 0.01 * h, weight, 1e-9 * weight);
 }
 
 /// A sphere pressed into the floor to 1.5 times its static overlap h_s and
@@ -191,7 +201,8 @@ TEST(Resting, SphereOnTheFloorCarriesItsWeight) {
 /// false the law's edge corrections are off.
 double gear_oscillation_error(double dt, bool corrected, double* y_end = nullptr) {
   Scenario sc = bare(0.01, 1.0);
-  sc.material.youngs_modulus = 1e5;  // soft: h_s = 3e-5 m, errors far above round-off
+  sc.contact.settings<contact::PaperLaw>().youngs_modulus =
+      1e5;  // soft: h_s = 3e-5 m, errors far above round-off
   sc.simulation.gravity = {0, -9.81, 0};
   sc.domain.walls[2] = true;
   sc.simulation.dt = dt;
@@ -200,8 +211,8 @@ double gear_oscillation_error(double dt, bool corrected, double* y_end = nullptr
   Derived d = derive(sc, p);
   if (!corrected)
     std::get<contact::PaperLaw>(d.law).params.sampling = contact::StepSampling::kUncorrected;
-  const double r = 0.01, m = p.mass[0], h_s = m * 9.81 / (d.k_n * r);
-  const double w = std::sqrt(d.k_n * r / m);
+  const double r = 0.01, m = p.mass[0], h_s = m * 9.81 / (law_value(d, "k_n") * r);
+  const double w = std::sqrt(law_value(d, "k_n") * r / m);
   p.x[0].y = r - 1.5 * h_s;
   Simulation sim(p, make_walls(sc), make_config(sc, d));
   // The second and fourth derivatives of y at t = 0 (the odd ones vanish):
@@ -224,7 +235,7 @@ double gear_oscillation_error(double dt, bool corrected, double* y_end = nullptr
 // the free oscillator).
 TEST(Resting, GearKeepsItsOrderOnALastingContact) {
   Scenario sc = bare(0.01, 1.0);
-  sc.material.youngs_modulus = 1e5;
+  sc.contact.settings<contact::PaperLaw>().youngs_modulus = 1e5;
   Particles p;
   p.add(1, 0.01, sc.material.density, {0.1, 0.1, 0.1});
   const double t_c = derive(sc, p).contact_time;  // pi / w for the undamped law

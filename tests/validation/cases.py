@@ -70,7 +70,7 @@ JUMP_NOTE = ("; tolerance of the worst phase: the damping force jumps from 0 to 
              "in a step, which the law's edge corrections remove (docs/contact-laws.md); measured "
              "below 2.2e-4 (before: +-2 % at dt = t_c/35)")
 CALIBRATION_NOTE = ("; tolerance of the mean: the damping is calibrated for the integrator and dt "
-                    "on the reference pair (law_setup.cpp); measured within 3.6e-5 (before: up to 1.6e-3)")
+                    "on the reference pair (scenario/step_calibration.cpp); measured within 3.6e-5 (before: up to 1.6e-3)")
 
 
 def elastic_hertz_checks(ref, src, restitution):

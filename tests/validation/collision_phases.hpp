@@ -80,21 +80,27 @@ inline double sphere_mass(double r) {
   return 4.0 / 3.0 * std::numbers::pi * r * r * r * kDensity;
 }
 
+/// The law's value of this name as set up (the continuous law's).
+inline double law_value(const Derived& d, const char* name) {
+  return d.law_value(name).value_or(NAN);
+}
+
 /// t_c and e of the continuous law for this collision.
 inline void continuous_collision(const PhaseCase& c, const Derived& d, PhaseRun& run) {
+  const double k_n = law_value(d, "k_n"), gamma_n = law_value(d, "gamma_n");
   const double m_eff = c.wall ? sphere_mass(kRadius) : 0.5 * sphere_mass(kRadius);
   const double r_eff = c.wall ? kRadius : 0.5 * kRadius;
   if (c.law == "paper") {
     const contact::CollisionOutcome o =
-        contact::paper_collision(contact::paper_frequency(d.k_n, r_eff, m_eff), d.gamma_n);
+        contact::paper_collision(contact::paper_frequency(k_n, r_eff, m_eff), gamma_n);
     run.contact_time = o.contact_time, run.expected = o.restitution;
   } else if (c.law == "hooke") {
-    const contact::CollisionOutcome o = contact::hooke_collision(d.k_n, m_eff, d.gamma_n);
+    const contact::CollisionOutcome o = contact::hooke_collision(k_n, m_eff, gamma_n);
     run.contact_time = o.contact_time, run.expected = o.restitution;
   } else {
     const auto& law = std::get<contact::HertzMindlinLaw>(d.law);
     const contact::HertzMindlinParams& p = c.wall ? law.wall_params : law.pair_params;
-    const contact::HertzCollision unit = contact::hertz_collision(d.gamma_n);
+    const contact::HertzCollision unit = contact::hertz_collision(law_value(d, "zeta_n"));
     run.contact_time =
         unit.contact_time * contact::hertz_scales(p.e_star, r_eff, m_eff, kSpeed).time;
     run.expected = unit.restitution;

@@ -41,7 +41,8 @@
 namespace demix::contact {
 
 /// How the run's integrator samples the contact forces, for the edge
-/// corrections; set up for the run (scenario/law_setup.cpp). 64 bits wide:
+/// corrections; each law's set_up() takes it from LawContext::sampling,
+/// which the scenario sets from its integrator (scenario/setup.cpp). 64 bits wide:
 /// the force pass reads it in its vectorised loop, where a byte-sized field
 /// stops the vectoriser.
 enum class StepSampling : std::int64_t {
