@@ -9,6 +9,7 @@
 #include <numbers>
 #include <set>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "demix/core/error.hpp"
@@ -73,6 +74,49 @@ TEST(LawRegistry, SetUpReachesTheLawTheSettingsHold) {
   EXPECT_TRUE(std::holds_alternative<HertzMindlinLaw>(
       set_up_law(LawSettings{HertzMindlinLaw::Settings{}}, kContext, h)));
   EXPECT_EQ(h.time_scale_name, "t_R");
+}
+
+// What the scenario's step calibration needs of every law
+// (scenario/step_calibration.hpp): its normal damping by name, readable and
+// settable, and the reference collision its set-up describes; and the edge
+// corrections of the context reach the law.
+TEST(LawRegistry, EveryLawNamesItsDampingAndDescribesItsReferenceCollision) {
+  LawContext context = kContext;
+  context.sampling = StepSampling::kKickDrift;
+  int laws = 0;
+  for_each_law([&]<class Law, std::size_t I>() {
+    typename Law::Settings settings;
+    if constexpr (std::is_same_v<Law, HookeLaw>) settings.k_n = 5000.0, settings.gamma_n = 795.776;
+    LawDerived d;
+    Law law = Law::set_up(settings, context, d);
+    const ReferenceCollision& c = d.reference_collision;
+    EXPECT_EQ(c.radius, context.reference_radius) << Law::kName;
+    EXPECT_EQ(c.density, context.density) << Law::kName;
+    EXPECT_TRUE(c.speed > 0.0 && std::isfinite(c.speed)) << Law::kName;
+    EXPECT_TRUE(c.contact_time > 0.0 && std::isfinite(c.contact_time)) << Law::kName;
+    // The pair of the reference radius lasts longer than the shortest
+    // contact, of the smallest spheres (radius_min < reference_radius).
+    EXPECT_GT(c.contact_time, d.contact_time) << Law::kName;
+    ASSERT_TRUE(d.law_value(Law::kDampingName).has_value()) << Law::kName;
+    EXPECT_EQ(law.normal_damping(), *d.law_value(Law::kDampingName)) << Law::kName;
+    // The corrections reach the force: a contact of one step's approach
+    // (the first touch within this step) differs from the uncorrected law.
+    ContactState s;
+    s.n = {1.0, 0.0, 0.0};
+    s.overlap = 1e-6;
+    s.r_eff = 0.005;
+    s.m_eff = 0.5 * sphere_mass(0.01, 700.0);
+    s.v_rel = {-1.0, 0.0, 0.0};
+    s.dt = 2e-6;
+    LawDerived plain_derived;
+    const Law plain = Law::set_up(settings, kContext, plain_derived);
+    Vec3 spring_a, spring_b;
+    EXPECT_NE(law.pair(s, spring_a).normal, plain.pair(s, spring_b).normal) << Law::kName;
+    law.set_normal_damping(0.25);
+    EXPECT_EQ(law.normal_damping(), 0.25) << Law::kName;
+    ++laws;
+  });
+  EXPECT_EQ(laws, int(std::variant_size_v<ContactLaw>));
 }
 
 TEST(LawSetUp, HookeIsLammpsClosedForm) {
