@@ -1,0 +1,102 @@
+// ThreadTuner against a model machine: the time a step takes depends on the
+// thread count and on a load that comes and goes. The tuner must settle on
+// the fastest count, follow a change of load, and spend little time probing.
+#include "demix/run/thread_tuner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <functional>
+
+namespace demix {
+namespace {
+
+/// Steps a model machine for `seconds` of wall time; seconds_per_step(threads,
+/// wall) is the machine. Returns the wall time spent at each thread count.
+struct Trace {
+  std::vector<double> time_at;  ///< by count - 1
+  std::uint64_t steps = 0;
+  double wall = 0;
+};
+
+Trace drive(ThreadTuner& tuner, double seconds,
+            const std::function<double(int, double)>& seconds_per_step, Trace tr = {}) {
+  tr.time_at.resize(4, 0.0);
+  const double end = tr.wall + seconds;
+  while (tr.wall < end) {
+    const int t = tuner.threads();
+    const double dt = seconds_per_step(t, tr.wall);
+    tr.wall += dt;
+    tr.time_at[std::size_t(t - 1)] += dt;
+    ++tr.steps;
+    tuner.update(tr.steps, tr.wall);
+  }
+  return tr;
+}
+
+// A quiet machine: two threads 1.8x faster. The tuner stays at two, and the
+// probes of one thread take under 2 % of the time after the first minute.
+TEST(ThreadTuner, QuietMachineKeepsAllThreads) {
+  ThreadTuner tuner(2);
+  const auto quiet = [](int t, double) { return t == 2 ? 60e-6 : 108e-6; };
+  Trace tr = drive(tuner, 60.0, quiet);
+  EXPECT_EQ(tuner.threads(), 2);
+  EXPECT_EQ(tuner.switches(), 0);
+  const double probing_before = tr.time_at[0];
+  tr = drive(tuner, 300.0, quiet, tr);
+  EXPECT_LT((tr.time_at[0] - probing_before) / 300.0, 0.02);
+  EXPECT_NEAR(tuner.rates()[1], 1.0 / 60e-6, 1.0);
+}
+
+// A busy machine (another process on a core): two threads 8x slower than one.
+// The tuner goes to one thread within a second, and the whole run is at most
+// 3 % slower than one thread would have been.
+TEST(ThreadTuner, BusyMachineGoesToOneThread) {
+  ThreadTuner tuner(2);
+  const auto busy = [](int t, double) { return t == 2 ? 8 * 100e-6 : 100e-6; };
+  const Trace tr = drive(tuner, 120.0, busy);
+  EXPECT_EQ(tuner.threads(), 1);
+  EXPECT_EQ(tuner.switches(), 1);
+  const double one_thread_steps = 120.0 / 100e-6;
+  EXPECT_GT(double(tr.steps), 0.97 * one_thread_steps);
+}
+
+// The load comes at t = 100 s and goes at t = 200 s: the tuner follows it
+// both ways, the first at once (the rate drops), the second within the
+// longest probe interval.
+TEST(ThreadTuner, FollowsALoadThatComesAndGoes) {
+  ThreadTuner::Options o;
+  ThreadTuner tuner(2, o);
+  const auto loaded = [](double wall) { return wall >= 100.0 && wall < 200.0; };
+  const auto machine = [&](int t, double wall) {
+    if (loaded(wall)) return t == 2 ? 50 * 100e-6 : 100e-6;
+    return t == 2 ? 55e-6 : 100e-6;
+  };
+  Trace tr = drive(tuner, 100.0, machine);
+  EXPECT_EQ(tuner.threads(), 2);
+  tr = drive(tuner, 5.0, machine, tr);
+  EXPECT_EQ(tuner.threads(), 1) << "the drop of the rate is seen at once";
+  tr = drive(tuner, 95.0, machine, tr);
+  EXPECT_EQ(tuner.threads(), 1);
+  tr = drive(tuner, o.max_interval + 2 * o.window + 1.0, machine, tr);
+  EXPECT_EQ(tuner.threads(), 2) << "the load went away";
+  EXPECT_EQ(tuner.switches(), 2);
+}
+
+// A small margin keeps the count when the two are equally fast (noise).
+TEST(ThreadTuner, EqualRatesDoNotFlap) {
+  ThreadTuner tuner(2);
+  const auto same = [](int, double) { return 100e-6; };
+  drive(tuner, 200.0, same);
+  EXPECT_EQ(tuner.switches(), 0);
+  EXPECT_EQ(tuner.threads(), 2);
+}
+
+// One core: nothing to choose.
+TEST(ThreadTuner, OneThreadIsFixed) {
+  ThreadTuner tuner(1);
+  EXPECT_EQ(tuner.update(10, 1.0), 1);
+  EXPECT_EQ(tuner.update(1000, 100.0), 1);
+}
+
+}  // namespace
+}  // namespace demix
