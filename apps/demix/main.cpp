@@ -19,6 +19,7 @@
 #include "demix/io/atomic_file.hpp"
 #include "demix/run/paper_study.hpp"
 #include "demix/run/runner.hpp"
+#include "demix/run/wait_policy.hpp"
 #include "demix/scenario/scenario_doc.hpp"
 #include "demix/scenario/scenario_json.hpp"
 #include "demix/scenario/setup.hpp"
@@ -187,6 +188,9 @@ int guarded(Command&& command) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Before any OpenMP region: threads that wait spin a few microseconds,
+  // not milliseconds (run/wait_policy.hpp; a busy machine).
+  demix::bound_openmp_spinning(argv);
   CLI::App app{"demix: discrete element simulation of granular matter"};
   app.require_subcommand(1);
   app.set_version_flag("--version", DEMIX_VERSION_STRING);

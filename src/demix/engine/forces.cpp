@@ -375,8 +375,9 @@ ForceStats compute(const Law& law, Particles& p, NeighborSearch& nb, const WallS
       max_rel = std::max(max_rel, st.max_rel);
     }
     // Each block's forces are final once the reactions are in: corrected
-    // at once, while in cache.
-#pragma omp for schedule(static)
+    // at once, while in cache. No barrier of its own: the region's end is
+    // the step's last synchronisation.
+#pragma omp for schedule(static) nowait
     for (std::uint32_t blk = 0; blk < blocks; ++blk) {
       const std::uint32_t j0 = blk * kRowsPerBlock, j1 = std::min(n, j0 + kRowsPerBlock);
       gather_reactions(p, nb.pairs, reactions, slot, gravity, j0, j1);

@@ -49,10 +49,12 @@ double Simulation::predict(const I& integrator) {
   // The displacement since the last list build is measured in the same
   // pass, while the positions are in cache.
   double max_d2 = n ? 0.0 : INFINITY;
+  // One synchronisation: the loop's own barrier is left out (nowait), the
+  // region's end waits for every thread and combines the reduction.
 #pragma omp parallel reduction(max : max_d2)
   {
     const FlushDenormals ftz;
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
     for (std::size_t c = 0; c < chunks; ++c) {
       const std::size_t b = c * kChunk, e = std::min(n, b + kChunk);
       integrator.predict(particles_, ParticleRange{b, e});

@@ -43,11 +43,16 @@ void sync_parent(const std::string& path) {
 }  // namespace
 
 void write_file_atomically(const std::string& path, std::string_view content) {
+  write_file_atomically(path, [&](const PieceSink& put) { put(content); });
+}
+
+void write_file_atomically(const std::string& path,
+                           const std::function<void(const PieceSink&)>& produce) {
   const std::string tmp = path + ".tmp";
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) io_fail("create", tmp);
   try {
-    write_all(fd, content, tmp);
+    produce([&](std::string_view piece) { write_all(fd, piece, tmp); });
     if (::fsync(fd) != 0 && errno != EINVAL) io_fail("flush", tmp);
   } catch (...) {
     ::close(fd);

@@ -4,6 +4,7 @@
 // file is never left under the final name.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <string_view>
 
@@ -11,6 +12,12 @@ namespace demix {
 
 /// Writes `content` to `path` atomically.
 void write_file_atomically(const std::string& path, std::string_view content);
+
+/// The same for content made piece by piece: produce(put) calls put(piece)
+/// for each piece in order, so that a large file is never whole in memory.
+using PieceSink = std::function<void(std::string_view)>;
+void write_file_atomically(const std::string& path,
+                           const std::function<void(const PieceSink&)>& produce);
 
 /// A file written piece by piece (e.g. a time series during a run) under
 /// `path + ".part"`, renamed to `path` by commit().
@@ -29,6 +36,7 @@ class StreamingFile {
   void commit();
   /// fsync without closing (for checkpoints).
   void sync();
+
   ~StreamingFile();
   StreamingFile(const StreamingFile&) = delete;
   StreamingFile& operator=(const StreamingFile&) = delete;

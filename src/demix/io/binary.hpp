@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -32,16 +33,21 @@ constexpr std::uint64_t fnv1a64(std::string_view data, std::uint64_t h = 0xcbf29
 
 class ByteWriter {
  public:
+  /// kStore keeps the bytes (or streams them, stream_to); kMeasure keeps
+  /// none, only their count (size()) and their FNV-1a 64 (hash()), so that a
+  /// large output's length and checksum are known before it is written.
+  enum class Mode { kStore, kMeasure };
+  explicit ByteWriter(Mode mode = Mode::kStore) : mode_(mode) {}
+
   template <class T>
   void put(const T& value) {
     static_assert(std::is_trivially_copyable_v<T>, "only plain values are written as bytes");
-    const auto* p = reinterpret_cast<const char*>(&value);
-    buf_.append(p, sizeof(T));
+    append(reinterpret_cast<const char*>(&value), sizeof(T));
   }
   void put_bool(bool b) { put<std::uint8_t>(b ? 1 : 0); }
   void put_string(std::string_view s) {
     put<std::uint64_t>(s.size());
-    buf_.append(s);
+    append(s.data(), s.size());
   }
   /// Count, element size, then the elements' bytes.
   template <class T>
@@ -49,7 +55,7 @@ class ByteWriter {
     static_assert(std::is_trivially_copyable_v<T>, "only plain values are written as bytes");
     put<std::uint64_t>(v.size());
     put<std::uint32_t>(sizeof(T));
-    if (!v.empty()) buf_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+    if (!v.empty()) append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
   }
   void put_strings(const std::vector<std::string>& v) {
     put<std::uint64_t>(v.size());
@@ -57,11 +63,45 @@ class ByteWriter {
       put_string(s);
   }
 
+  /// From now on the bytes go to `sink` in pieces of about `chunk` bytes
+  /// (the rest at flush()): a large output never sits whole in memory.
+  void stream_to(std::function<void(std::string_view)> sink, std::size_t chunk = 1u << 20) {
+    sink_ = std::move(sink);
+    chunk_ = chunk;
+  }
+  void flush() {
+    if (!sink_ || buf_.empty()) return;
+    sink_(buf_);
+    streamed_ += buf_.size();
+    buf_.clear();
+  }
+  void reserve(std::size_t bytes) { buf_.reserve(bytes); }
+
+  /// Bytes put so far (kept, streamed or measured).
+  std::size_t size() const { return mode_ == Mode::kMeasure ? measured_ : streamed_ + buf_.size(); }
+  /// FNV-1a 64 of the bytes put (kMeasure).
+  std::uint64_t hash() const { return hash_; }
   const std::string& bytes() const { return buf_; }
   std::string take() { return std::move(buf_); }
 
  private:
+  void append(const char* p, std::size_t n) {
+    if (mode_ == Mode::kMeasure) {
+      measured_ += n;
+      hash_ = fnv1a64(std::string_view(p, n), hash_);
+      return;
+    }
+    buf_.append(p, n);
+    if (sink_ && buf_.size() >= chunk_) flush();
+  }
+
+  Mode mode_;
   std::string buf_;
+  std::function<void(std::string_view)> sink_;
+  std::size_t chunk_ = 0;
+  std::size_t streamed_ = 0;
+  std::size_t measured_ = 0;
+  std::uint64_t hash_ = fnv1a64({});
 };
 
 class ByteReader {

@@ -135,7 +135,10 @@ Particles read_particle_csv(std::istream& in, const std::string& path, double de
   return p;
 }
 
-std::string particle_csv(const Particles& p) {
+namespace {
+
+/// The CSV text, handed to `put` in pieces of about a megabyte.
+void put_particle_csv(const Particles& p, const PieceSink& put) {
   fmt::memory_buffer out;
   fmt::format_to(std::back_inserter(out), "{}\n", kParticleCsvHeader);
   for (std::uint32_t i : p.order_by_id()) {
@@ -144,12 +147,26 @@ std::string particle_csv(const Particles& p) {
         std::back_inserter(out),
         "{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n",
         p.id[i], p.radius[i], x.x, x.y, x.z, v.x, v.y, v.z, w.x, w.y, w.z);
+    if (out.size() >= (std::size_t(1) << 20)) {
+      put(std::string_view(out.data(), out.size()));
+      out.clear();
+    }
   }
-  return fmt::to_string(out);
+  put(std::string_view(out.data(), out.size()));
+}
+
+}  // namespace
+
+std::string particle_csv(const Particles& p) {
+  std::string text;
+  put_particle_csv(p, [&](std::string_view piece) { text += piece; });
+  return text;
 }
 
 void write_particle_csv(const std::string& path, const Particles& p) {
-  write_file_atomically(path, particle_csv(p));
+  // Streamed: the text of a large bed (about 220 bytes a particle) is never
+  // whole in memory.
+  write_file_atomically(path, [&](const PieceSink& put) { put_particle_csv(p, put); });
 }
 
 }  // namespace demix

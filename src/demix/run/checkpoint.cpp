@@ -122,8 +122,8 @@ void put_section(ByteWriter& out, std::string_view tag, const ByteWriter& sectio
   out.put_string(section.bytes());
 }
 
-ByteWriter encode_simulation(const Simulation& sim) {
-  ByteWriter w;
+/// The simulation section's content (the particles, the lists, the clock).
+void put_simulation_body(ByteWriter& w, const Simulation& sim) {
   Save save{w};
   // Particles: every field with its name, so that a build whose field list
   // differs refuses the file instead of misreading it. for_each_field has no
@@ -146,7 +146,16 @@ ByteWriter encode_simulation(const Simulation& sim) {
   w.put(sim.steps_since_origin());
   w.put(sim.time_origin());
   w.put_bool(sim.bodies_frozen());
-  return w;
+}
+
+/// The simulation section, written straight into `w` (the state is most of
+/// a checkpoint: no copy of it is made), its length measured first.
+void put_simulation(ByteWriter& w, const Simulation& sim) {
+  w.put_string("simulation");
+  ByteWriter length(ByteWriter::Mode::kMeasure);
+  put_simulation_body(length, sim);
+  w.put<std::uint64_t>(length.size());
+  put_simulation_body(w, sim);
 }
 
 SimulationState decode_simulation(ByteReader& r, const std::string& name) {
@@ -220,11 +229,12 @@ void check_structure(SimulationState& s, std::size_t wall_elements, std::size_t 
 
 }  // namespace
 
-std::string encode_checkpoint(const ScenarioSource& source, const Derived& derived,
-                              const RunProgress& progress, const Simulation& sim,
-                              const PaperAnalysisState* analysis,
-                              const std::vector<VtkMoment>* vtk) {
-  ByteWriter payload;
+namespace {
+
+/// The payload: the sections, each a tag and its bytes.
+void put_payload(ByteWriter& file, const ScenarioSource& source, const Derived& derived,
+                 const RunProgress& progress, const Simulation& sim,
+                 const PaperAnalysisState* analysis, const std::vector<VtkMoment>* vtk) {
   {
     ByteWriter meta;
     meta.put_string(DEMIX_VERSION);
@@ -233,20 +243,20 @@ std::string encode_checkpoint(const ScenarioSource& source, const Derived& deriv
     meta.put_string(source.text);
     meta.put_strings(source.overrides);
     meta.put(derived_fingerprint(derived));
-    put_section(payload, "meta", meta);
+    put_section(file, "meta", meta);
   }
   {
     ByteWriter run;
     Save save{run};
     describe_progress(save, progress);
-    put_section(payload, "run", run);
+    put_section(file, "run", run);
   }
-  put_section(payload, "simulation", encode_simulation(sim));
+  put_simulation(file, sim);
   if (analysis) {
     ByteWriter a;
     Save save{a};
     describe_analysis(save, *analysis);
-    put_section(payload, "analysis", a);
+    put_section(file, "analysis", a);
   }
   if (vtk) {
     ByteWriter v;
@@ -256,24 +266,49 @@ std::string encode_checkpoint(const ScenarioSource& source, const Derived& deriv
       v.put_string(m.particles_file);
       v.put_string(m.bodies_file);
     }
-    put_section(payload, "vtk", v);
+    put_section(file, "vtk", v);
   }
+}
 
-  ByteWriter file;
+/// The header: magic, version, byte order, the payload's size and checksum
+/// (measured: a first pass over the payload that stores nothing).
+void put_header(ByteWriter& file, const ByteWriter& measured) {
   file.put(kMagic);
   file.put(kCheckpointVersion);
   file.put(kByteOrderMark);
-  file.put<std::uint64_t>(payload.bytes().size());
-  file.put(fnv1a64(payload.bytes()));
-  std::string out = file.take();
-  out += payload.bytes();
-  return out;
+  file.put<std::uint64_t>(measured.size());
+  file.put(measured.hash());
+}
+
+}  // namespace
+
+std::string encode_checkpoint(const ScenarioSource& source, const Derived& derived,
+                              const RunProgress& progress, const Simulation& sim,
+                              const PaperAnalysisState* analysis,
+                              const std::vector<VtkMoment>* vtk) {
+  ByteWriter measured(ByteWriter::Mode::kMeasure);
+  put_payload(measured, source, derived, progress, sim, analysis, vtk);
+  ByteWriter file;
+  file.reserve(kHeaderSize + measured.size());
+  put_header(file, measured);
+  put_payload(file, source, derived, progress, sim, analysis, vtk);
+  return file.take();
 }
 
 void write_checkpoint(const std::string& path, const ScenarioSource& source, const Derived& derived,
                       const RunProgress& progress, const Simulation& sim,
                       const PaperAnalysisState* analysis, const std::vector<VtkMoment>* vtk) {
-  write_file_atomically(path, encode_checkpoint(source, derived, progress, sim, analysis, vtk));
+  // The same bytes as encode_checkpoint, streamed to the file a megabyte
+  // at a time: a checkpoint never holds a copy of the state in memory.
+  ByteWriter measured(ByteWriter::Mode::kMeasure);
+  put_payload(measured, source, derived, progress, sim, analysis, vtk);
+  write_file_atomically(path, [&](const PieceSink& put) {
+    ByteWriter file;
+    file.stream_to(put);
+    put_header(file, measured);
+    put_payload(file, source, derived, progress, sim, analysis, vtk);
+    file.flush();
+  });
 }
 
 namespace {

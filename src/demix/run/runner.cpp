@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <functional>
 #include <optional>
@@ -23,6 +24,7 @@
 #include "demix/run/checkpoint.hpp"
 #include "demix/run/stop_signal.hpp"
 #include "demix/run/summary.hpp"
+#include "demix/run/thread_tuner.hpp"
 #include "demix/run/time_series.hpp"
 #include "demix/run/trigger.hpp"
 #include "demix/scenario/setup.hpp"
@@ -115,6 +117,7 @@ class Run {
   PhasePlan preparation_plan();
   PhasePlan production_plan();
   void advance(PhasePlan& plan);
+  void tune_threads();
   void end_preparation();
   void start_production();
 
@@ -149,6 +152,13 @@ class Run {
   Progress progress_{false, "", 0.0};
   std::uint64_t first_step_ = 0;     ///< of this session in the phase
   std::optional<Phase> resumed_in_;  ///< the phase a checkpoint resumes, until it runs
+  // The thread count: fixed (--threads, OMP_NUM_THREADS) or chosen while the
+  // run goes on (thread_tuner.hpp); either way the results are the same bits.
+  const int max_threads_ = omp_get_max_threads();
+  std::optional<ThreadTuner> tuner_;
+  int threads_now_ = max_threads_;
+  std::vector<std::uint64_t> steps_at_;  ///< this session's steps by thread count - 1
+  std::uint64_t session_steps_ = 0;
 };
 
 std::optional<PaperAnalysis> make_analysis(const Scenario& sc, const Derived& d,
@@ -175,6 +185,9 @@ Run::Run(const Scenario& sc, const RunOptions& opt, Prepared prepared)
   for (double t : sc.output.snapshots)
     snapshots_.emplace_back(std::uint64_t(std::llround(t / d_.dt)), t);
   std::sort(snapshots_.begin(), snapshots_.end());
+  if (opt.threads == 0 && std::getenv("OMP_NUM_THREADS") == nullptr && max_threads_ > 1)
+    tuner_.emplace(max_threads_);
+  steps_at_.assign(std::size_t(max_threads_), 0);
 }
 
 void Run::create_folder() {
@@ -231,6 +244,7 @@ void Run::advance(PhasePlan& plan) {
   if (fresh) notify({0, false});
   for (std::uint64_t k = prog_.step; k < plan.max_steps;) {
     sim_.step();
+    tune_threads();
     prog_.step = ++k;
     prog_.max_overlap_sample =
         std::max(prog_.max_overlap_sample, sim_.last_forces().max_relative_overlap);
@@ -240,6 +254,16 @@ void Run::advance(PhasePlan& plan) {
     if (now.last) break;
   }
   progress_.finish();
+}
+
+/// After each step: counts it, and lets the tuner change the thread count
+/// for the next ones.
+void Run::tune_threads() {
+  ++steps_at_[std::size_t(threads_now_ - 1)];
+  ++session_steps_;
+  if (!tuner_) return;
+  const int t = tuner_->update(session_steps_, wall_.seconds());
+  if (t != threads_now_) omp_set_num_threads(threads_now_ = t);
 }
 
 PhasePlan Run::preparation_plan() {
@@ -331,8 +355,16 @@ Json Run::finish() {
   series_.commit();
   if (analysis_) analysis_->write_files(dir_);
   const Json summary =
-      run_summary({sc_, dir_, d_, prog_, sim_, analysis_ ? &*analysis_ : nullptr,
-                   vtk_ ? &vtk_->moments() : nullptr, omp_get_max_threads(), wall_.seconds()});
+      run_summary({sc_,
+                   dir_,
+                   d_,
+                   prog_,
+                   sim_,
+                   analysis_ ? &*analysis_ : nullptr,
+                   vtk_ ? &vtk_->moments() : nullptr,
+                   {max_threads_, tuner_.has_value(), steps_at_, tuner_ ? tuner_->switches() : 0,
+                    tuner_ ? tuner_->rates() : std::vector<double>{}},
+                   wall_.seconds()});
   write_file_atomically(path("summary.json"), summary.dump());
   checkpoints_.remove();  // the run is complete: nothing left to resume
   return summary;

@@ -61,6 +61,22 @@ void add_timing(Json& s, const RunRecord& r) {
   s["wall_seconds"] = r.wall_seconds;
 }
 
+/// `threads`: the most a step used; `thread_choice`: how they were chosen.
+void add_threads(Json& s, const ThreadRecord& t) {
+  s["threads"] = t.max;
+  Json c = Json::object();
+  c["tuned"] = t.tuned;
+  Json steps = Json::array(), rates = Json::array();
+  for (std::uint64_t n : t.steps_at)
+    steps.push_back(n);
+  for (double r : t.rates)
+    rates.push_back(r);
+  c["steps_at"] = steps;
+  c["switches"] = t.switches;
+  if (t.tuned) c["steps_per_second_at"] = rates;
+  s["thread_choice"] = c;
+}
+
 }  // namespace
 
 Json run_summary(const RunRecord& r) {
@@ -71,7 +87,7 @@ Json run_summary(const RunRecord& r) {
   s["scenario_file"] = r.scenario.file;
   s["scenario"] = scenario_json(echoed);
   add_derived(s, r.derived);
-  s["threads"] = r.threads;
+  add_threads(s, r.threads);
   s["preparation"] =
       preparation_json(r.scenario.preparation, r.progress, double(r.sim.particles().size()));
   if (r.vtk) s["vtk_files"] = std::uint64_t(r.vtk->size());

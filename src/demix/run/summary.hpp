@@ -2,7 +2,9 @@
 // record of a complete run.
 #pragma once
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "demix/analysis/paper_analysis.hpp"
 #include "demix/engine/simulation.hpp"
@@ -11,6 +13,15 @@
 #include "demix/scenario/scenario.hpp"
 
 namespace demix {
+
+/// The threads of the run's last session (summary.json's `threads`).
+struct ThreadRecord {
+  int max = 1;                          ///< the count asked for (--threads, or every core)
+  bool tuned = false;                   ///< chosen while running (no --threads)
+  std::vector<std::uint64_t> steps_at;  ///< steps run with 1, 2, ... threads
+  int switches = 0;                     ///< times the tuner changed its choice
+  std::vector<double> rates;            ///< steps per wall s measured by count (tuned only)
+};
 
 /// Everything summary.json reports, at the end of a complete run.
 struct RunRecord {
@@ -21,7 +32,7 @@ struct RunRecord {
   const Simulation& sim;                        ///< the final state
   const PaperAnalysis* analysis = nullptr;      ///< the paper's measures, or null
   const std::vector<VtkMoment>* vtk = nullptr;  ///< the ParaView series, or null
-  int threads = 1;
+  ThreadRecord threads;
   double wall_seconds = 0.0;  ///< of the whole run, over every session
 };
 

@@ -1,7 +1,8 @@
 // The engine's results do not depend on the number of OpenMP threads: the
 // same state, bit for bit, after many steps (with list rebuilds, pair and
 // wall contacts, and a bar that moves into the spheres) at 1, 2 and 3
-// threads, for every contact law and both integrators.
+// threads, and with the count changing between steps, for every contact law
+// and both integrators.
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -42,14 +43,18 @@ std::uint64_t body_contacts(const Simulation& sim) {
   return count;
 }
 
-Final run(int threads, const SimulationConfig& config) {
+/// The run with `threads_at(k)` threads for step k (the count may change
+/// between any two steps, as the runner's thread tuner does).
+template <class ThreadsAt>
+Final run_with(const ThreadsAt& threads_at, const SimulationConfig& config) {
   const int saved = omp_get_max_threads();
-  omp_set_num_threads(threads);
+  omp_set_num_threads(threads_at(-1));
   Simulation sim(test::busy_particles(), test::busy_walls(), config);
   sim.freeze_bodies(false);
   sim.reset_clock(kBarStart);
   Final f;
   for (int k = 0; k < kSteps; ++k) {
+    omp_set_num_threads(threads_at(k));
     sim.step();
     f.body_contacts += body_contacts(sim);
   }
@@ -60,6 +65,10 @@ Final run(int threads, const SimulationConfig& config) {
   f.rebuilds = sim.neighbors().rebuilds();
   f.stats = sim.last_forces();
   return f;
+}
+
+Final run(int threads, const SimulationConfig& config) {
+  return run_with([threads](int) { return threads; }, config);
 }
 
 bool same_bits(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
@@ -74,8 +83,11 @@ void expect_identical_across_threads(IntegratorKind integrator, const contact::C
   EXPECT_GT(one.stats.wall_contacts, 30u);
   EXPECT_GT(one.body_contacts, 1000u) << "the bar should push into the spheres";
   EXPECT_LT(one.stats.max_relative_overlap, 0.1) << "a sane state, not a blow-up";
-  for (int threads : {2, 3}) {
-    const Final other = run(threads, config);
+  // 2 and 3 threads throughout; 0: the count changing every 7 steps
+  // (2, 3, 1, 2, ...), across rebuilds.
+  for (int threads : {2, 3, 0}) {
+    const Final other = threads ? run(threads, config)
+                                : run_with([](int k) { return 1 + (k / 7 + 1) % 3; }, config);
     EXPECT_EQ(other.csv, one.csv) << threads << " threads";
     EXPECT_TRUE(same_bits(other.pair_springs, one.pair_springs)) << threads << " threads";
     EXPECT_TRUE(same_bits(other.wall_springs, one.wall_springs)) << threads << " threads";
