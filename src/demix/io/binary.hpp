@@ -91,8 +91,15 @@ class ByteWriter {
       hash_ = fnv1a64(std::string_view(p, n), hash_);
       return;
     }
+    if (sink_ && buf_.size() + n >= chunk_) {
+      flush();
+      if (n >= chunk_) {  // a large piece (a field) goes straight to the sink
+        sink_(std::string_view(p, n));
+        streamed_ += n;
+        return;
+      }
+    }
     buf_.append(p, n);
-    if (sink_ && buf_.size() >= chunk_) flush();
   }
 
   Mode mode_;

@@ -233,6 +233,14 @@ void check_masses(const Scenario& sc, const Particles& p) {
   }
 }
 
+/// The arrays at their size: grown one particle at a time they hold up to
+/// twice as much (75 bytes a particle on average). One array is copied at a
+/// time.
+Particles fitted(Particles p) {
+  p.for_each_field([](std::string_view, auto& v) { v.shrink_to_fit(); });
+  return p;
+}
+
 }  // namespace
 
 Particles make_particles(const Scenario& sc) {
@@ -248,9 +256,9 @@ Particles make_particles(const Scenario& sc) {
           "{}: particles.radius: the box is more than 1e9 particle diameters wide ({} m for "
           "spheres of {} m)",
           sc.file, std::max({L.x, L.y, L.z}), sc.particles.radius_max));
-    return place_random(sc);
+    return fitted(place_random(sc));
   }
-  Particles p = read_particle_csv(sc.particles.file, sc.material.density);
+  Particles p = fitted(read_particle_csv(sc.particles.file, sc.material.density));
   check_masses(sc, p);
   check_particles(sc, p);
   return p;
@@ -354,16 +362,18 @@ void count_steps(const Scenario& sc, Derived& d) {
     d.steps = std::uint64_t(std::ceil(sc.simulation.duration / d.dt));
 }
 
-/// Memory at its peak (the force pass; a list rebuild frees the force
-/// pass's buffers first and needs less), as measured by
-/// bench/demix_bench_scale: the particle fields (id, 4 doubles, 5 vectors,
-/// 8 Gear derivatives), the reference positions and cell sort of the lists
-/// (36 bytes), their row offsets (12), wall entries (about 16), and per pair
-/// entry 32 bytes of list (partner, spring, transpose) and 52 of force pass
-/// (reaction slot, slot index). A packed bed has 2.3 entries per particle
-/// without skin; the skin s adds the shell of width s around the mean
-/// radius: 2.3 (1 + s / 2 r)^3 (2.8 for the paper's 1 mm, 3.4 for 3 mm).
-/// The process itself takes about 5 MB.
+/// The whole process's peak resident memory, as bench/run-memory measures
+/// it (max RSS of `demix run` on a packed bed: 15.2 MB at 1 600 spheres,
+/// 784 bytes a sphere more up to 160 000), in named parts, bytes per sphere:
+/// the particle fields (id, 4 doubles, 5 vectors; Gear-6's 8 derivative
+/// vectors); the lists (reference positions, row offsets, the cell sort,
+/// wall entries, and per pair entry its partner, spring, transposed entry
+/// and row: 36); the force pass (a reaction slot and its index per pair
+/// entry: 52); the paper's measures (the cells of Π: 110); a rebuild's
+/// spare array (40). A packed bed has 2.3 entries per sphere without skin;
+/// the skin s adds the shell of width s around the mean radius:
+/// 2.3 (1 + s / 2 r)^3 (2.8 for the paper's 1 mm, 3.4 for 3 mm). The
+/// program, its libraries and the first pages of its heap take 14 MB.
 void estimate_memory(const Scenario& sc, const Particles& p, Derived& d) {
   const bool gear = sc.simulation.integrator == IntegratorKind::kGear6;
   double mean_r = 0.0;
@@ -371,8 +381,12 @@ void estimate_memory(const Scenario& sc, const Particles& p, Derived& d) {
     mean_r += r / double(p.size());
   const double entries = 2.3 * std::pow(1.0 + sc.neighbor.skin / (2.0 * mean_r), 3);
   const double fields = 8 + 4 * 8 + 5 * 24 + (gear ? 8 * 24 : 0);
-  const double per_particle = fields + 36 + 12 + 16 + entries * (32 + 52);
-  d.memory_bytes = std::size_t(double(p.size()) * per_particle) + (std::size_t(5) << 20);
+  const double lists = 24 + 8 + 12 + 14 + entries * 36;
+  const double force_pass = entries * 52;
+  const double analysis = sc.analysis.enabled ? 110 : 0;
+  const double rebuild = 40;
+  const double per_particle = fields + lists + force_pass + analysis + rebuild;
+  d.memory_bytes = std::size_t(double(p.size()) * per_particle) + (std::size_t(14) << 20);
 }
 
 /// What the paper's measures need of the scenario and its particles
