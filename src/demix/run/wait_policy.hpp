@@ -12,7 +12,9 @@
 // demix sets GOMP_SPINCOUNT and starts itself again (execv of
 // /proc/self/exe, the same arguments, the same process id); the variable
 // marks the second start, and child processes (`demix paper`'s runs) inherit
-// it. A user who sets either variable keeps it.
+// it. A user who sets either variable keeps it (and no restart happens:
+// set one when running demix under valgrind or heaptrack, which do not
+// follow the restart by default).
 #pragma once
 
 namespace demix {
