@@ -13,10 +13,13 @@
 
 namespace demix {
 
-/// One plane's field: columns `a,b,va,vb,count` named after the plane (e.g.
-/// `x,y,vx,vy,count`), one row per cell, the first axis varying slowest. Cell
-/// centres in m, mean velocities in m/s (0 for an empty cell), count = number of
-/// particle-samples in the cell.
+/// One plane's field: columns `a,b,va,vb,count,va_cg,vb_cg,va_t,vb_t,occupancy`
+/// named after the plane (e.g. `x,y,vx,vy,count,vx_cg,vy_cg,vx_t,vy_t,occupancy`),
+/// one row per cell, the first axis varying slowest. Cell centres in m; the
+/// conditional mean velocity, m/s (0 for an empty cell); count = number of
+/// particle-samples in the cell; the coarse-grained velocity Σ m v / Σ m (0
+/// for an empty cell) and the time mean (an empty cell at rest), m/s; the
+/// fraction of the samples in which the cell held a centre.
 void write_velocity_field_csv(const VelocityFieldAccumulator& acc, FieldPlane plane,
                               const std::filesystem::path& path);
 

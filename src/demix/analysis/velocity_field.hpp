@@ -1,7 +1,15 @@
 // Time-averaged velocity fields in the x-y, x-z and y-z planes (Džiugys et al.
-// 2005, Fig. 4): per plane cell, the mean of the in-plane velocity components
-// of every particle whose centre falls in the cell, over the transverse
-// direction and over all samples. See docs/analysis.md.
+// 2005, Fig. 4), over the transverse direction and over all samples, in three
+// conventions (docs/analysis.md, "Velocity fields"):
+//  - conditional: the mean of the in-plane velocity components of every
+//    particle whose centre fell in the cell, Σ v / (particle-samples): the
+//    mean velocity of the particles that were there (MODEL.md's);
+//  - coarse-grained: the time-averaged momentum density over the time-averaged
+//    mass density, Σ m v / Σ m over all samples (MercuryCG's; empty samples
+//    add nothing to either sum, so this is the mass-weighted conditional mean);
+//  - time mean: the mean over all samples of the cell's velocity at each
+//    sample (the mean of its particles' velocities then), an empty cell
+//    counting as at rest: the Eulerian time average of the velocity field.
 #pragma once
 
 #include <array>
@@ -34,10 +42,22 @@ struct PlaneField {
   std::size_t n_a = 0, n_b = 0;
   std::vector<double> sum_a, sum_b;  ///< Σ of the in-plane velocity components, m/s
   std::vector<std::uint64_t> count;  ///< particle-samples in the cell
+  /// Σ m v of the in-plane components, in units of the weights (m³ m/s for
+  /// the weight r³), and Σ m.
+  std::vector<double> msum_a, msum_b, mass;
+  /// Σ over samples of the cell's mean in-plane velocity at that sample
+  /// (nothing for a sample in which the cell is empty), m/s.
+  std::vector<double> tsum_a, tsum_b;
+  std::vector<std::uint64_t> occupied;  ///< samples in which the cell held a centre
 
   std::size_t index(std::size_t a, std::size_t b) const { return a + n_a * b; }
-  /// Mean in-plane velocity of a cell, m/s; {0, 0} for an empty cell.
+  /// Conditional mean in-plane velocity of a cell, m/s; {0, 0} for an empty cell.
   std::array<double, 2> mean(std::size_t a, std::size_t b) const;
+  /// Coarse-grained velocity Σ m v / Σ m, m/s; {0, 0} for an empty cell.
+  std::array<double, 2> coarse_grained(std::size_t a, std::size_t b) const;
+  /// Time mean over `samples` samples, an empty cell at rest, m/s; {0, 0}
+  /// without samples.
+  std::array<double, 2> time_mean(std::size_t a, std::size_t b, std::uint64_t samples) const;
 };
 
 /// Accumulates the three plane fields over samples. The box is
@@ -58,8 +78,10 @@ struct VelocityFieldAccumulator {
   /// Throws std::invalid_argument for a non-positive box or cell.
   explicit VelocityFieldAccumulator(const Vec3& box_size, double cell_size = 0.01);
 
-  /// Adds one sample (positions in m, velocities in m/s, same length).
-  void add(std::span<const Vec3> x, std::span<const Vec3> v);
+  /// Adds one sample (positions in m, velocities in m/s, same length). The
+  /// coarse-grained field weighs each particle by radius³ (its mass for one
+  /// density); without radii every particle weighs 1.
+  void add(std::span<const Vec3> x, std::span<const Vec3> v, std::span<const double> radius = {});
 
   const PlaneField& field(FieldPlane p) const { return plane[static_cast<int>(p)]; }
   /// Centre of cell k along any axis, m (cells start at the origin).

@@ -80,23 +80,32 @@ TEST_F(CsvOutput, VelocityFieldColumnsAndValues) {
   VelocityFieldAccumulator acc({0.03, 0.02, 0.01}, 0.01);  // 3 x 2 x 1 cells
   const std::vector<Vec3> x = {{0.015, 0.005, 0.005}, {0.012, 0.008, 0.002}};
   const std::vector<Vec3> v = {{0.1, 0.2, 0.3}, {0.3, 0.4, 0.5}};
-  acc.add(x, v);
+  const std::vector<double> r = {1.0, 2.0};  // weights 1 and 8
+  acc.add(x, v, r);
+  acc.add({}, {}, {});  // a second sample, every cell empty
   write_velocity_fields_csv(acc, dir_);
   const auto xy = lines(dir_ / "velocity_field_xy.csv");
   ASSERT_EQ(xy.size(), 1u + 3 * 2);
-  EXPECT_EQ(xy[0], "x,y,vx,vy,count");
+  EXPECT_EQ(xy[0], "x,y,vx,vy,count,vx_cg,vy_cg,vx_t,vy_t,occupancy");
   // First axis slowest: row 1 + (a * n_b + b); cell (1, 0) holds both.
   const auto row = split(xy[1 + 1 * 2 + 0]);
-  ASSERT_EQ(row.size(), 5u);
+  ASSERT_EQ(row.size(), 10u);
   EXPECT_DOUBLE_EQ(std::stod(row[0]), 0.015);
   EXPECT_DOUBLE_EQ(std::stod(row[1]), 0.005);
   EXPECT_EQ(std::stod(row[2]), (0.1 + 0.3) / 2);  // %.17g round-trips exactly
   EXPECT_EQ(std::stod(row[3]), (0.2 + 0.4) / 2);
   EXPECT_EQ(row[4], "2");
-  EXPECT_EQ(split(xy[1])[2], "0");  // empty cell
-  EXPECT_EQ(split(xy[1])[4], "0");
-  EXPECT_EQ(lines(dir_ / "velocity_field_xz.csv")[0], "x,z,vx,vz,count");
-  EXPECT_EQ(lines(dir_ / "velocity_field_yz.csv")[0], "y,z,vy,vz,count");
+  EXPECT_EQ(std::stod(row[5]), (0.1 + 8 * 0.3) / 9);  // Σ m v / Σ m
+  EXPECT_EQ(std::stod(row[6]), (0.2 + 8 * 0.4) / 9);
+  EXPECT_EQ(std::stod(row[7]), (0.1 + 0.3) / 2 / 2);  // held them in one sample of two
+  EXPECT_EQ(std::stod(row[8]), (0.2 + 0.4) / 2 / 2);
+  EXPECT_EQ(std::stod(row[9]), 0.5);
+  for (const std::size_t k : {2u, 4u, 5u, 7u, 9u})
+    EXPECT_EQ(split(xy[1])[k], "0") << k;  // empty cell
+  EXPECT_EQ(lines(dir_ / "velocity_field_xz.csv")[0],
+            "x,z,vx,vz,count,vx_cg,vz_cg,vx_t,vz_t,occupancy");
+  EXPECT_EQ(lines(dir_ / "velocity_field_yz.csv")[0],
+            "y,z,vy,vz,count,vy_cg,vz_cg,vy_t,vz_t,occupancy");
   EXPECT_EQ(lines(dir_ / "velocity_field_yz.csv").size(), 1u + 2 * 1);
 }
 

@@ -74,8 +74,13 @@ TEST(PaperAnalysis, EqualSpheresRunWithoutClasses) {
   EXPECT_TRUE(has(j, "\"distinct_radii\": 1,")) << j;
   EXPECT_TRUE(has(j, "\"small\": null")) << j;
   for (const char* col :
-       {"\"y_small\": \"one radius (0.01", "\"Y_small\"", "\"y_large\"", "\"Y_large\""})
+       {"\"y_small\": \"one radius (0.01", "\"Y_small\"", "\"y_large\"", "\"Y_large\"",
+        "\"M_lacey\": \"one radius", "\"S_y\": \"one radius", "\"S_com\": \"one radius"})
     EXPECT_TRUE(has(j, col)) << col << " in " << j;
+  EXPECT_TRUE(std::isnan(s.indices.lacey.m) && std::isnan(s.indices.com.s_y));
+  EXPECT_TRUE(std::isfinite(s.indices.solid_fraction));
+  // Not counted as NaN samples of an index that exists: it does not.
+  EXPECT_FALSE(has(j, "M_lacey: NaN in")) << j;
   EXPECT_TRUE(has(j, "radius_histogram.csv: one radius, a single bin")) << j;
 }
 
@@ -96,7 +101,11 @@ TEST(PaperAnalysis, BinaryMixtureHasItsSpeciesAsClasses) {
   EXPECT_TRUE(has(j, "\"particles\": 60")) << j;
   EXPECT_TRUE(has(j, "\"particles\": 30")) << j;
   EXPECT_TRUE(has(j, "\"undefined\": {}")) << j;
-  EXPECT_TRUE(has(j, "\"notes\": []")) << j;
+  // 90 spheres of 2-3 mm in the paper's box: cells of ~16 particles of a
+  // packed bed (1.2 cm) hold at most a few of this gas: no index.
+  EXPECT_TRUE(std::isnan(s.indices.lacey.m));
+  EXPECT_TRUE(has(j, "\"notes\": [\"M_lacey: NaN in 3 of 3 samples")) << j;
+  EXPECT_TRUE(has(j, "\"cell_rule\": \"auto\"")) << j;
 }
 
 TEST(PaperAnalysis, TernaryMixtureLeavesTheMiddleSpeciesOut) {
@@ -167,6 +176,71 @@ TEST(PaperAnalysis, TwoParticlesOfTwoRadii) {
   for (const auto c : a.state().histogram.counts)
     counted += c;
   EXPECT_EQ(counted, 2u);
+}
+
+TEST(PaperAnalysis, StandardIndicesOfAUniformBed) {
+  // 1600 spheres of the paper's distribution at random (overlapping) in the
+  // bottom 0.15 m: the indices of a random state. Lacey's M near 1: 48 cells
+  // of ~33 particles, σ² scattering as a chi-square of 47 degrees of freedom
+  // (relative spread 0.21) about σ_R² = σ0² / 34, so M by ~0.0063: within
+  // 0.03 (5 sd). S_y near 0: the means of ~300 heights uniform on 0.15 m
+  // differ by ~0.0034 m, over L ~ 0.13 m: sd ~0.027, within 0.12 (4.5 sd).
+  // The solid fraction that of the gas, Σ V_i / (0.2 x 0.15 x 0.2), within
+  // 20 % (the control volume holds ~550 centres: ~4 % plus the spread of
+  // their volumes, ~5 %: 3 sd).
+  Bed bed(1600, [](std::size_t, Rng& rng) { return rng.uniform(0.005, 0.015); });
+  PaperAnalysis a(PaperAnalysisParams{}, bed.ids, bed.r);
+  SampleContext ctx;
+  ctx.pair_contacts = 2400;
+  ctx.wall_contacts = 160;
+  ctx.body_heights = {{0.0, 0.05}, {0.3, 0.5}};  // a bar below the bed, a lid above it
+  const PaperSample s = a.sample(0.0, bed.ids, bed.x, bed.v, bed.r, ctx);
+  EXPECT_EQ(s.indices.lacey.cells, 48u);
+  EXPECT_NEAR(s.indices.lacey.m, 1.0, 0.03);
+  EXPECT_NEAR(s.indices.com.s_y, 0.0, 0.12);
+  EXPECT_DOUBLE_EQ(s.indices.coordination.pp, 3.0);
+  EXPECT_DOUBLE_EQ(s.indices.coordination.pw, 0.1);
+  // The control volume: above the bar, below the bed's top, 0.015 m inside.
+  EXPECT_DOUBLE_EQ(s.indices.control_volume.lo.y, 0.065);
+  EXPECT_DOUBLE_EQ(s.indices.control_volume.hi.y, s.segregation.h_pb - 0.015);
+  EXPECT_DOUBLE_EQ(s.indices.solid_fraction,
+                   solid_fraction(bed.x, bed.r, s.indices.control_volume));
+  double volume = 0.0;
+  for (const double r : bed.r)
+    volume += 4.0 / 3.0 * M_PI * r * r * r;
+  const double gas = volume / (0.2 * 0.15 * 0.2);
+  EXPECT_NEAR(s.indices.solid_fraction, gas, 0.2 * gas);
+  const std::string j = a.report().dump();
+  EXPECT_TRUE(has(j, "\"cells\": [4, 8, 4]")) << j;
+  EXPECT_TRUE(has(j, "\"boundary_layer\": 0.01499999")) << j;
+}
+
+TEST(PaperAnalysis, MeasureAccumulatesNothing) {
+  Bed bed(300, [](std::size_t, Rng& rng) { return rng.uniform(0.005, 0.015); });
+  PaperAnalysis a(PaperAnalysisParams{}, bed.ids, bed.r);
+  const PaperSample s = a.sample(0.0, bed.ids, bed.x, bed.v, bed.r);
+  const PaperSample m = a.measure(0.05, bed.x, bed.v, bed.r);
+  EXPECT_EQ(a.state().pb.samples, 1u);
+  EXPECT_EQ(a.state().velocity.samples, 1u);
+  EXPECT_EQ(a.state().trajectories.rows.size(), 3u);
+  EXPECT_EQ(a.state().counts.samples, 1u);
+  // The same measures as a sample of the same state.
+  EXPECT_EQ(m.mixing.pi, s.mixing.pi);
+  EXPECT_EQ(m.segregation.h_pb, s.segregation.h_pb);
+  EXPECT_EQ(m.indices.lacey.m, s.indices.lacey.m);
+  EXPECT_EQ(m.indices.solid_fraction, s.indices.solid_fraction);
+}
+
+TEST(PaperAnalysis, AThinBedHasNoSolidFractionAndSaysSo) {
+  // The bed's top at ~0.03 m: no control volume above two layers of 15 mm.
+  Bed bed(50, [](std::size_t, Rng& rng) { return rng.uniform(0.005, 0.015); });
+  for (auto& p : bed.x)
+    p.y = 0.01;
+  PaperAnalysis a(PaperAnalysisParams{}, bed.ids, bed.r);
+  a.sample(0.0, bed.ids, bed.x, bed.v, bed.r);
+  a.sample(0.05, bed.ids, bed.x, bed.v, bed.r);
+  const std::string j = a.report().dump();
+  EXPECT_TRUE(has(j, "phi_bed: NaN in 2 of 2 samples")) << j;
 }
 
 }  // namespace

@@ -106,5 +106,39 @@ TEST(VelocityField, OutsideParticlesAreIgnoredAndEmptyCellsAreZero) {
   EXPECT_THROW(acc.add(x, std::span(v).first(2)), std::invalid_argument);
 }
 
+TEST(VelocityField, TheThreeConventionsOfACellSweptByABar) {
+  // One x-y cell over 4 samples: in the first two a small (r = 1) and a large
+  // (r = 2) sphere move with the bar at 0.01 m/s and 0.004 m/s; in the last
+  // two the bar fills the cell (no particle). The conditional mean is that
+  // of the particle-samples, the coarse-grained one weighs them by r^3, the
+  // time mean counts the empty samples as at rest (half the time occupied).
+  VelocityFieldAccumulator acc(kBox, 0.01);
+  const std::vector<Vec3> x = {{0.075, 0.045, 0.05}, {0.071, 0.041, 0.15}};
+  const std::vector<Vec3> v = {{0.01, 0.0, 0.0}, {0.004, -0.002, 0.0}};
+  const std::vector<double> r = {1.0, 2.0};
+  for (int s = 0; s < 2; ++s)
+    acc.add(x, v, r);
+  for (int s = 0; s < 2; ++s)
+    acc.add({}, {}, {});
+  const PlaneField& f = acc.field(FieldPlane::kXY);
+  const std::size_t a = 7, b = 4;
+  EXPECT_EQ(f.count[f.index(a, b)], 4u);
+  EXPECT_EQ(f.occupied[f.index(a, b)], 2u);
+  EXPECT_DOUBLE_EQ(f.mean(a, b)[0], 0.007);
+  EXPECT_DOUBLE_EQ(f.mean(a, b)[1], -0.001);
+  EXPECT_DOUBLE_EQ(f.coarse_grained(a, b)[0], (0.01 + 8 * 0.004) / 9);
+  EXPECT_DOUBLE_EQ(f.coarse_grained(a, b)[1], 8 * -0.002 / 9);
+  EXPECT_DOUBLE_EQ(f.time_mean(a, b, acc.samples)[0], 0.007 / 2);
+  EXPECT_DOUBLE_EQ(f.time_mean(a, b, acc.samples)[1], -0.001 / 2);
+  // Equal weights without radii: the coarse-grained field is the conditional one.
+  VelocityFieldAccumulator equal(kBox, 0.01);
+  equal.add(x, v);
+  EXPECT_DOUBLE_EQ(equal.field(FieldPlane::kXY).coarse_grained(a, b)[0], 0.007);
+  EXPECT_THROW(acc.add(x, v, std::span(r).first(1)), std::invalid_argument);
+  const PlaneField& e = acc.field(FieldPlane::kXZ);
+  EXPECT_EQ(e.coarse_grained(0, 0)[0], 0.0);  // empty
+  EXPECT_EQ(e.time_mean(0, 0, acc.samples)[0], 0.0);
+}
+
 }  // namespace
 }  // namespace demix
