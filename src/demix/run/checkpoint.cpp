@@ -38,7 +38,7 @@ static_assert(sizeof(WallList) == 3 * sizeof(std::vector<int>),
               "WallList changed: update describe(WallList) in checkpoint.cpp");
 static_assert(sizeof(PbAccumulator) == 8 + 2 * 8 + 2 * sizeof(Vec3),
               "PbAccumulator changed: update describe(PbAccumulator) in checkpoint.cpp");
-static_assert(sizeof(PlaneField) == 2 * 8 + 3 * sizeof(std::vector<int>),
+static_assert(sizeof(PlaneField) == 2 * 8 + 9 * sizeof(std::vector<int>),
               "PlaneField changed: update describe(PlaneField) in checkpoint.cpp");
 static_assert(sizeof(VelocityFieldAccumulator) ==
                   sizeof(Vec3) + 8 + 3 * 8 + 3 * sizeof(PlaneField) + 8,
@@ -47,6 +47,12 @@ static_assert(sizeof(TrajectoryRecorder) == 2 * sizeof(std::vector<int>),
               "TrajectoryRecorder changed: update its describe() in checkpoint.cpp");
 static_assert(sizeof(RadiusHistogram) == 2 * 8 + sizeof(std::vector<int>) + 2 * 8,
               "RadiusHistogram changed: update its describe() in checkpoint.cpp");
+static_assert(sizeof(IndexCounts) == 3 * 8,
+              "IndexCounts changed: update describe_analysis() in checkpoint.cpp");
+static_assert(sizeof(PaperAnalysisState) ==
+                  sizeof(PbAccumulator) + sizeof(VelocityFieldAccumulator) +
+                      sizeof(TrajectoryRecorder) + sizeof(RadiusHistogram) + sizeof(IndexCounts),
+              "PaperAnalysisState changed: update describe_analysis() in checkpoint.cpp");
 
 // --- one description of each struct, used both to write and to read ---
 
@@ -92,6 +98,7 @@ void describe_progress(A& a, S& p) {
   a(p.preparation_wall_seconds);
   a(p.max_overlap_run), a(p.max_overlap_sample), a(p.overlap_sum), a(p.overlap_samples);
   a(p.next_snapshot), a(p.timeseries_bytes), a(p.production_wall_seconds), a(p.wall_seconds);
+  a(p.phase_locked), a(p.phase_locked_rows);
 }
 
 template <class A, class S>
@@ -110,11 +117,15 @@ void describe_analysis(A& a, S& s) {
   a(pb.samples), a(pb.t_first), a(pb.t_last), a(pb.last_mean_sq), a(pb.integral);
   auto& v = s.velocity;
   a(v.box), a(v.cell), a(v.n), a(v.samples);
-  for (auto& f : v.plane)
+  for (auto& f : v.plane) {
     a(f.n_a), a(f.n_b), a(f.sum_a), a(f.sum_b), a(f.count);
+    a(f.msum_a), a(f.msum_b), a(f.mass), a(f.tsum_a), a(f.tsum_b), a(f.occupied);
+  }
   a(s.trajectories.chosen), a(s.trajectories.rows);
   auto& h = s.histogram;
   a(h.r_min), a(h.r_max), a(h.counts), a(h.below), a(h.above);
+  auto& n = s.counts;
+  a(n.samples), a(n.lacey_nan), a(n.phi_nan);
 }
 
 void put_section(ByteWriter& out, std::string_view tag, const ByteWriter& section) {
@@ -404,7 +415,9 @@ void restore_analysis(PaperAnalysis& analysis, PaperAnalysisState&& s, const std
     const PlaneField& f = v.plane[k];
     const std::size_t cells = f.n_a * f.n_b;
     fits = f.n_a == fresh.velocity.plane[k].n_a && f.n_b == fresh.velocity.plane[k].n_b &&
-           f.sum_a.size() == cells && f.sum_b.size() == cells && f.count.size() == cells;
+           f.sum_a.size() == cells && f.sum_b.size() == cells && f.count.size() == cells &&
+           f.msum_a.size() == cells && f.msum_b.size() == cells && f.mass.size() == cells &&
+           f.tsum_a.size() == cells && f.tsum_b.size() == cells && f.occupied.size() == cells;
   }
   if (!fits) damaged(name, "the analysis state does not match the scenario's analysis");
   analysis.state() = std::move(s);

@@ -7,7 +7,8 @@
 //     overrides), so that resume reads the very same scenario, and a
 //     fingerprint of the derived values (dt, stiffness, ...) to refuse a resume
 //     whose particle file changed since;
-//   - the runner's progress and accumulators (RunProgress);
+//   - the runner's progress and accumulators (RunProgress), the rows of
+//     phase_locked.csv so far included;
 //   - the simulation: every Particles field (Particles::for_each_field), the
 //     neighbour lists with their tangential springs and reference positions,
 //     the rebuild counter and the clock (steps, time origin, frozen bodies);
@@ -43,7 +44,7 @@
 
 namespace demix {
 
-inline constexpr std::uint32_t kCheckpointVersion = 2;
+inline constexpr std::uint32_t kCheckpointVersion = 3;
 inline constexpr const char* kCheckpointFile = "checkpoint.bin";
 
 /// The runner's own progress and accumulators. Plain data.
@@ -68,6 +69,9 @@ struct RunProgress {
   std::uint64_t timeseries_bytes = 0;    ///< bytes of timeseries.csv(.part) written and synced
   double production_wall_seconds = 0.0;  ///< wall-clock s of production so far
   double wall_seconds = 0.0;             ///< wall-clock s of the whole run so far
+  /// The rows of phase_locked.csv so far (without its header), and how many.
+  std::string phase_locked;
+  std::uint64_t phase_locked_rows = 0;
 };
 
 /// The simulation's state as read from a checkpoint, to be applied to a

@@ -120,6 +120,7 @@ class Run {
 
   // Observers.
   void write_sample();
+  void write_phase_locked();
   void write_snapshots(std::uint64_t k);
   void save_checkpoint();
   Observer checkpoint_observer(std::uint64_t unit);
@@ -143,6 +144,7 @@ class Run {
   BlowUpGuard guard_;
   std::optional<PaperAnalysis> analysis_;
   Sampler sampler_;
+  const PhaseLock lock_;  ///< the bodies' common period: phase_locked.csv
   StreamingFile series_;
   std::vector<std::pair<std::uint64_t, double>> snapshots_;  ///< (step, time), sorted
   std::optional<VtkSeries> vtk_;
@@ -171,7 +173,8 @@ Run::Run(const Scenario& sc, const RunOptions& opt, Particles particles)
       // depend on the order or the positions of the particles), so that a bad
       // analysis is refused before the folder is touched.
       analysis_(make_analysis(sc, d_, sim_.particles())),
-      sampler_(sim_.walls(), analysis_ ? &*analysis_ : nullptr) {
+      sampler_(sim_.walls(), analysis_ ? &*analysis_ : nullptr),
+      lock_(find_phase_lock(sim_.walls().bodies(), sc.simulation.duration)) {
   for (double t : sc.output.snapshots)
     snapshots_.emplace_back(std::uint64_t(std::llround(t / d_.dt)), t);
   std::sort(snapshots_.begin(), snapshots_.end());
@@ -179,6 +182,10 @@ Run::Run(const Scenario& sc, const RunOptions& opt, Particles particles)
 
 void Run::create_folder() {
   prepare_output_dir(dir_, opt_.overwrite);
+  // An earlier run's phase-locked rows must not stand beside this run's
+  // outputs (this run may have no period).
+  std::error_code ec;
+  fs::remove(path("phase_locked.csv"), ec);
   open_vtk();
 }
 
@@ -294,6 +301,9 @@ PhasePlan Run::production_plan() {
   p.observers.push_back({Trigger::always(), [this](const StepInfo&) { guard_.quick_check(); }});
   p.observers.push_back({samples, [this](const StepInfo&) { guard_.check(); }});
   p.observers.push_back({samples, [this](const StepInfo&) { write_sample(); }});
+  if (lock_.periodic)
+    p.observers.push_back({Trigger::on(phase_locked_steps(lock_, d_, sc_.simulation.duration)),
+                           [this](const StepInfo&) { write_phase_locked(); }});
   p.observers.push_back({Trigger::on(std::move(snapshot_steps)),
                          [this](const StepInfo& s) { write_snapshots(s.step); }});
   if (vtk_)
@@ -330,9 +340,12 @@ Json Run::finish() {
   write_particle_csv(path("particles_final.csv"), sim_.particles());
   series_.commit();
   if (analysis_) analysis_->write_files(dir_);
-  const Json summary =
-      run_summary({sc_, dir_, d_, prog_, sim_, analysis_ ? &*analysis_ : nullptr,
-                   vtk_ ? &vtk_->moments() : nullptr, omp_get_max_threads(), wall_.seconds()});
+  if (lock_.periodic)
+    write_file_atomically(path("phase_locked.csv"),
+                          sampler_.phase_header(sim_.walls()) + prog_.phase_locked);
+  const Json summary = run_summary({sc_, dir_, d_, prog_, sim_, analysis_ ? &*analysis_ : nullptr,
+                                    vtk_ ? &vtk_->moments() : nullptr, &lock_,
+                                    omp_get_max_threads(), wall_.seconds()});
   write_file_atomically(path("summary.json"), summary.dump());
   checkpoints_.remove();  // the run is complete: nothing left to resume
   return summary;
@@ -348,6 +361,13 @@ void Run::write_sample() {
   ++prog_.overlap_samples;
   prog_.max_overlap_run = std::max(prog_.max_overlap_run, prog_.max_overlap_sample);
   prog_.max_overlap_sample = 0.0;
+}
+
+/// A row of phase_locked.csv, kept with the run's progress (and so in its
+/// checkpoints) until the file is written at the end.
+void Run::write_phase_locked() {
+  prog_.phase_locked += sampler_.phase_row(sim_, prog_.phase_locked_rows);
+  ++prog_.phase_locked_rows;
 }
 
 /// particles_t<time>.csv of the snapshot times that fall on step k.

@@ -1,5 +1,7 @@
 #include "demix/run/summary.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 
 #include "demix/scenario/scenario_json.hpp"
@@ -45,6 +47,25 @@ void add_measures(Json& s, const PaperAnalysis& analysis) {
   s["analysis"] = analysis.report();  // the size classes; measures undefined, and why
 }
 
+/// phase_locked.csv: the period and instants of its rows, or why there is none.
+Json phase_locked_json(const PhaseLock& lock, const RunProgress& p) {
+  Json j = Json::object();
+  if (!lock.periodic) {
+    j["file"] = Json();
+    j["reason"] = lock.reason;
+    return j;
+  }
+  j["file"] = "phase_locked.csv";
+  j["period"] = lock.period;
+  j["start"] = lock.start;
+  j["rows"] = p.phase_locked_rows;
+  j["phase"] = fmt::format(
+      "every moving body in its pose of t = {:g} s (a triangle motion at the start of its "
+      "stroke), at t = {:g} + k {:g} s",
+      lock.start, lock.start, lock.period);
+  return j;
+}
+
 void add_final_state(Json& s, const RunRecord& r) {
   const RunProgress& p = r.progress;
   s["final_time"] = r.sim.time();
@@ -77,6 +98,7 @@ Json run_summary(const RunRecord& r) {
       preparation_json(r.scenario.preparation, r.progress, double(r.sim.particles().size()));
   if (r.vtk) s["vtk_files"] = std::uint64_t(r.vtk->size());
   if (r.analysis) add_measures(s, *r.analysis);
+  if (r.phase_lock) s["phase_locked"] = phase_locked_json(*r.phase_lock, r.progress);
   add_final_state(s, r);
   add_timing(s, r);
   return s;

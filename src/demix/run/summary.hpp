@@ -5,6 +5,7 @@
 #include <string>
 
 #include "demix/analysis/paper_analysis.hpp"
+#include "demix/analysis/phase_lock.hpp"
 #include "demix/engine/simulation.hpp"
 #include "demix/io/json.hpp"
 #include "demix/run/checkpoint.hpp"
@@ -21,6 +22,7 @@ struct RunRecord {
   const Simulation& sim;                        ///< the final state
   const PaperAnalysis* analysis = nullptr;      ///< the paper's measures, or null
   const std::vector<VtkMoment>* vtk = nullptr;  ///< the ParaView series, or null
+  const PhaseLock* phase_lock = nullptr;        ///< the bodies' common period, or null
   int threads = 1;
   double wall_seconds = 0.0;  ///< of the whole run, over every session
 };

@@ -90,7 +90,11 @@ struct Scenario {
     double field_cell = 0.01;        ///< velocity-field grid cell, m
     int histogram_bins = 10;
     int trajectories = 3;
-    bool enabled = true;  ///< compute the paper's measures
+    /// Edge of the Lacey index's sample cells, m; empty = "auto" (about 16
+    /// particles per cell: docs/analysis.md, "Lacey index").
+    std::optional<double> lacey_cell;
+    int lacey_min_particles = 8;  ///< cells with fewer particles are not counted
+    bool enabled = true;          ///< compute the paper's measures
   } analysis;
 
   struct Output {

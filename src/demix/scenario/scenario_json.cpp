@@ -117,6 +117,8 @@ Json scenario_json(const Scenario& sc) {
     s["field_cell"] = a.field_cell;
     s["histogram_bins"] = a.histogram_bins;
     s["trajectories"] = a.trajectories;
+    s["lacey_cell"] = a.lacey_cell ? Json(*a.lacey_cell) : Json("auto");
+    s["lacey_min_particles"] = a.lacey_min_particles;
   }
   {
     Json& s = j["output"];

@@ -563,6 +563,18 @@ Scenario read(const toml::table& doc, const Origins& file, const std::string& ba
       s.fail("histogram_bins", "must be in [1, 100000]");
     o.trajectories = int(s.integer("trajectories", o.trajectories));
     if (o.trajectories < 0 || o.trajectories > 1000) s.fail("trajectories", "must be in [0, 1000]");
+    if (const toml::node* n = s.node("lacey_cell")) {
+      if (n->is_string()) {
+        if (n->value<std::string>().value() != "auto")
+          s.fail("lacey_cell", "must be \"auto\" or a cell edge in m");
+      } else {
+        o.lacey_cell = s.positive("lacey_cell", 0.0);
+      }
+    }
+    const std::int64_t min_particles = s.integer("lacey_min_particles", o.lacey_min_particles);
+    if (min_particles < 1 || min_particles > 1000000)
+      s.fail("lacey_min_particles", "must be in [1, 1000000]");
+    o.lacey_min_particles = int(min_particles);
     s.check_unknown();
   }
   {

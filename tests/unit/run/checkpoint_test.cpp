@@ -89,6 +89,8 @@ void continues_exactly(const std::string& integrator) {
   progress.phase = RunProgress::Phase::kProduction;
   progress.step = 700;
   progress.overlap_sum = 0.125;
+  progress.phase_locked = "0,0,1e-06,2e-06,40\n1,20,3e-06,4e-06,41\n";
+  progress.phase_locked_rows = 2;
   const std::string bytes = encode_checkpoint(src, a.d, progress, a.sim, nullptr);
 
   Checkpoint c = decode_checkpoint(bytes, "ckpt");
@@ -96,6 +98,8 @@ void continues_exactly(const std::string& integrator) {
   EXPECT_EQ(c.derived_fingerprint, derived_fingerprint(a.d));
   EXPECT_EQ(c.progress.step, 700u);
   EXPECT_EQ(c.progress.overlap_sum, 0.125);
+  EXPECT_EQ(c.progress.phase_locked, progress.phase_locked);
+  EXPECT_EQ(c.progress.phase_locked_rows, 2u);
   EXPECT_FALSE(c.analysis);
   TestRun b(c.source);
   restore_simulation(b.sim, std::move(c.simulation), "ckpt");
@@ -139,9 +143,20 @@ TEST(Checkpoint, AnalysisStateRoundTrips) {
   EXPECT_EQ(x.pb.t_last, y.pb.t_last);
   EXPECT_EQ(x.velocity.samples, y.velocity.samples);
   for (int k = 0; k < 3; ++k) {
-    EXPECT_TRUE(same_bytes(x.velocity.plane[k].sum_a, y.velocity.plane[k].sum_a));
-    EXPECT_TRUE(same_bytes(x.velocity.plane[k].count, y.velocity.plane[k].count));
+    const PlaneField &f = x.velocity.plane[k], &g = y.velocity.plane[k];
+    EXPECT_TRUE(same_bytes(f.sum_a, g.sum_a));
+    EXPECT_TRUE(same_bytes(f.sum_b, g.sum_b));
+    EXPECT_TRUE(same_bytes(f.count, g.count));
+    EXPECT_TRUE(same_bytes(f.msum_a, g.msum_a));
+    EXPECT_TRUE(same_bytes(f.msum_b, g.msum_b));
+    EXPECT_TRUE(same_bytes(f.mass, g.mass));
+    EXPECT_TRUE(same_bytes(f.tsum_a, g.tsum_a));
+    EXPECT_TRUE(same_bytes(f.tsum_b, g.tsum_b));
+    EXPECT_TRUE(same_bytes(f.occupied, g.occupied));
   }
+  EXPECT_EQ(y.counts.samples, 5u);
+  EXPECT_EQ(x.counts.lacey_nan, y.counts.lacey_nan);
+  EXPECT_EQ(x.counts.phi_nan, y.counts.phi_nan);
   EXPECT_EQ(x.trajectories.chosen, y.trajectories.chosen);
   EXPECT_TRUE(same_bytes(x.trajectories.rows, y.trajectories.rows));
   EXPECT_EQ(x.histogram.counts, y.histogram.counts);
