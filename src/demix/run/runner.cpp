@@ -93,7 +93,7 @@ struct PhasePlan {
 /// A run: its set-up, state and outputs, and the phases that advance it.
 class Run {
  public:
-  Run(const Scenario& sc, const RunOptions& opt, Particles particles);
+  Run(const Scenario& sc, const RunOptions& opt, Prepared prepared);
   Run(const Run&) = delete;  // observers and the guard point into it
   Run& operator=(const Run&) = delete;
 
@@ -159,13 +159,13 @@ std::optional<PaperAnalysis> make_analysis(const Scenario& sc, const Derived& d,
   return PaperAnalysis(analysis_params(sc, d), p.id, p.radius);
 }
 
-Run::Run(const Scenario& sc, const RunOptions& opt, Particles particles)
+Run::Run(const Scenario& sc, const RunOptions& opt, Prepared prepared)
     : sc_(sc),
       opt_(opt),
       dir_(opt.out_dir.empty() ? sc.output.dir : opt.out_dir),
       show_(!opt.quiet && Progress::stdout_is_terminal()),
-      d_(derive(sc, particles)),
-      sim_(std::move(particles), make_walls(sc), make_config(sc, d_)),
+      d_(std::move(prepared.derived)),
+      sim_(std::move(prepared.particles), make_walls(sc), make_config(sc, d_)),
       n_(double(sim_.particles().size())),
       checkpoints_(dir_, opt.source, d_, sc.output.checkpoint_interval),
       guard_(sim_, sc.simulation.max_overlap, checkpoints_),
@@ -429,7 +429,7 @@ void Run::stopped(int sig) const {
 Json run(const Scenario& sc, const RunOptions& opt, Checkpoint* resume) {
   const StopSignalScope signals;  // SIGINT, SIGTERM: stop at the next step, saved
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
-  Run r(sc, opt, make_particles(sc));
+  Run r(sc, opt, prepare(sc));  // what validate checks, too
   if (resume)
     r.restore(std::move(*resume));
   else

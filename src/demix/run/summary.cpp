@@ -16,10 +16,8 @@ void add_derived(Json& s, const Derived& d) {
   s["contact_time"] = d.contact_time;
   s["dt"] = d.dt;
   s["steps"] = d.steps;
-  s["k_n"] = d.k_n;
-  s["k_t"] = d.k_t;
-  s["gamma_n"] = d.gamma_n;
-  s["gamma_t"] = d.gamma_t;
+  for (const char* k : {"k_n", "k_t", "gamma_n", "gamma_t"})  // the law's, if it has them
+    if (const auto v = d.law_value(k)) s[k] = *v;
 }
 
 Json preparation_json(const Scenario::Preparation& prep, const RunProgress& p, double n) {
@@ -91,6 +89,7 @@ Json run_summary(const RunRecord& r) {
   s["demix_version"] = DEMIX_VERSION;
   Scenario echoed = r.scenario;  // the folder written to, which --out may have changed
   echoed.output.dir = r.dir;
+  s["scenario_file"] = r.scenario.file;
   s["scenario"] = scenario_json(echoed);
   add_derived(s, r.derived);
   s["threads"] = r.threads;
