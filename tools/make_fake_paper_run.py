@@ -3,6 +3,7 @@
 layout the demix engine writes, for testing tools/paper_figures.py.
 
     /usr/bin/python3 tools/make_fake_paper_run.py OUTDIR [--quick] [--break-claims] [--body NAME]
+                                                  [--seeds K] [--spread X]
 
 The data are synthetic, shaped so that every claim of the paper holds: small
 particles sink and large ones rise, faster for higher mu, with a jag at the
@@ -13,7 +14,10 @@ grows) and C9 (x-z speeds) false. --quick makes 40 s runs marked "quick", too
 short for the spectral tests (C3, C7). --body NAME names the moving body
 NAME (default "bar"), its time series column NAME_displacement, and puts before
 it a static body named "bar" (a plate high on the right wall) that the tools
-must not take for the stirring bar.
+must not take for the stirring bar. --seeds K (K > 1) writes K realisations
+per mu into mu<mu>/seed<k>/, each with its own noise and its segregation and
+mixing strength scaled by 1 + X z (z standard normal, one per realisation;
+--spread X, default 0.02).
 """
 
 import argparse
@@ -198,12 +202,13 @@ def write_summary(folder, mu, quick, duration, pb, body):
         json.dump(summary, f, indent=2)
 
 
-def make_run(folder, mu, quick, broken, seed, body="bar"):
+def make_run(folder, mu, quick, broken, seed, body="bar", spread=0.0):
     os.makedirs(folder, exist_ok=True)
     rng = np.random.default_rng(seed)
     duration = 40.0 if quick else 200.0
     t = np.round(np.arange(0.0, duration + SAMPLE / 2, SAMPLE), 10)
     s = (1.3 - mu) if broken else (0.3 + mu)  # segregation and mixing strength
+    s *= 1.0 + spread * rng.normal()
     pis = write_timeseries(folder, t, s, broken, rng, body)
     pb = [float(np.sqrt(np.trapz(p ** 2, t) / duration)) for p in pis]
     rad = write_packings(folder, s, quick, rng)
@@ -219,10 +224,18 @@ def main():
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--break-claims", action="store_true")
     ap.add_argument("--body", default="bar", help="name of the moving body")
+    ap.add_argument("--seeds", type=int, default=1, help="realisations per mu")
+    ap.add_argument("--spread", type=float, default=0.02,
+                    help="relative spread of the strength between realisations")
     args = ap.parse_args()
     for k, mu in enumerate((0.2, 0.5, 0.8)):
-        make_run(os.path.join(args.outdir, f"mu{mu:g}"), mu, args.quick, args.break_claims, 10 + k,
-                 args.body)
+        if args.seeds == 1:
+            make_run(os.path.join(args.outdir, f"mu{mu:g}"), mu, args.quick, args.break_claims,
+                     10 + k, args.body)
+            continue
+        for j in range(args.seeds):
+            make_run(os.path.join(args.outdir, f"mu{mu:g}", f"seed{j}"), mu, args.quick,
+                     args.break_claims, 100 * j + 10 + k, args.body, args.spread)
 
 
 if __name__ == "__main__":

@@ -4,14 +4,17 @@
     /usr/bin/python3 tools/paper_figures.py OUTDIR [--quick]
 
 OUTDIR holds one run folder per friction coefficient (mu0.2/, mu0.5/, mu0.8/),
-each with summary.json, timeseries.csv, particles_initial.csv,
+or one per seed of each (mu0.2/seed0/, mu0.2/seed1/, ...), each with summary.json, timeseries.csv, particles_initial.csv,
 particles_final.csv, particles_t<time>.csv, velocity_field_{xy,xz,yz}.csv,
 trajectories.csv and radius_histogram.csv (docs/analysis.md gives the columns).
 
 Writes OUTDIR/figures/*.png, OUTDIR/report.html (the figures with the paper's
 captions, the parameters of every run and the paper's claims checked against
 our numbers) and OUTDIR/claims.json (the same claims table, for tools and
-notes). --quick (or "quick": true in a summary.json) marks the report as a
+notes): every number as its mean over the seeds, 95 % Student-t interval and
+n, every claim with its verdict. With OUTDIR/study.json (a study of
+`demix paper`), also OUTDIR/sweep.json and the figures of the sweep over μ
+(tools/sweep_figures.py). --quick (or "quick": true in a summary.json) marks the report as a
 shortened run, not the paper's 200 s.
 
 Draws what it can: a missing input is named in the report and on stderr, and
@@ -26,7 +29,9 @@ import sys
 from paper.claims import evaluate_claims
 from paper.figures import draw_all
 from paper.report import FIGURES, write_json, write_report
-from paper.runs import load_runs
+from paper.runs import load_ensembles, realisations
+from paper.stats import INTERVAL_TEXT
+from paper.sweep import write_sweep
 
 
 def main(argv=None):
@@ -39,26 +44,36 @@ def main(argv=None):
     if not os.path.isdir(outdir):
         print(f"paper_figures: {outdir} is not a folder", file=sys.stderr)
         return 2
-    runs = load_runs(outdir, problems)
-    if not runs:
-        print(f"paper_figures: no run folders (mu*/summary.json) in {outdir}", file=sys.stderr)
+    ensembles = load_ensembles(outdir, problems)
+    if not ensembles:
+        print(f"paper_figures: no run folders (mu*/summary.json or mu*/seed*/summary.json) in "
+              f"{outdir}", file=sys.stderr)
         return 2
+    runs = [r for e in ensembles for r in e.runs]
     quick = args.quick or any(r.quick for r in runs)
+    seeds = sorted({len(e.runs) for e in ensembles})
+    seeds_text = (f"{seeds[0]} seed{'s' if seeds[0] > 1 else ''} per μ" if len(seeds) == 1
+                  else f"{seeds[0]}-{seeds[-1]} seeds per μ")
 
-    drawn = draw_all(runs, outdir)
-    claims = evaluate_claims(runs)
+    drawn = draw_all(ensembles, outdir)
+    claims = evaluate_claims(realisations(ensembles))
+    if os.path.exists(os.path.join(outdir, "study.json")):
+        write_sweep(outdir, problems)
     problems = sorted(set(problems))
     missing = [name for name, _, _ in FIGURES if name not in drawn]
     write_json(os.path.join(outdir, "claims.json"),
-               {"quick": quick, "runs": [{"mu": r.mu, "folder": r.name} for r in runs],
+               {"quick": quick, "seeds": max(seeds), "interval": INTERVAL_TEXT,
+                "runs": [{"mu": r.mu, "folder": r.name, "seed": r.seed} for r in runs],
                 "claims": claims, "figures": drawn, "missing_figures": missing,
                 "problems": problems})
-    write_report(outdir, runs, claims, drawn, problems, quick)
+    write_report(outdir, ensembles, claims, drawn, problems, quick, seeds_text)
     for p in problems:
         print(f"paper_figures: {p}", file=sys.stderr)
-    held = sum(c["holds"] for c in claims)
-    print(f"paper_figures: {len(drawn)} figures, {held}/{len(claims)} claims hold"
-          f"{' (QUICK RUN)' if quick else ''}: {os.path.join(outdir, 'report.html')}")
+    count = {v: sum(c["verdict"] == v for c in claims)
+             for v in ("holds", "contradicted", "not resolved")}
+    print(f"paper_figures: {len(drawn)} figures, {len(claims)} claims over {seeds_text}: "
+          + ", ".join(f"{n} {v}" for v, n in count.items())
+          + f"{' (QUICK RUN)' if quick else ''}: {os.path.join(outdir, 'report.html')}")
     return 1 if missing or problems else 0
 
 

@@ -4,8 +4,11 @@
 //   demix run SCENARIO.toml [--out DIR] [--set k=v]... [--threads N] [--quiet] [--overwrite]
 //   demix validate SCENARIO.toml [--set k=v]...
 //   demix resume DIR [--threads N] [--quiet]
-//   demix paper [--out DIR] [--quick] [--quiet] [--overwrite | --resume] [--set k=v]...
+//   demix paper [--out DIR] [--quick] [--seeds K] [--jobs N] [--threads T] [--quiet]
+//               [--overwrite | --resume] [--set k=v]...
 //               (continues the folder's study, or leaves a complete one alone)
+//   demix sweep SCENARIO.toml --vary k=v1,v2,... [--vary ...] [--seeds K] [--set k=v]...
+//               --out DIR [--jobs N] [--threads T] [--quiet] [--overwrite | --resume]
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
@@ -16,6 +19,7 @@
 #include "demix/core/error.hpp"
 #include "demix/run/paper_study.hpp"
 #include "demix/run/runner.hpp"
+#include "demix/run/sweep.hpp"
 #include "demix/scenario/scenario_json.hpp"
 #include "demix/scenario/setup.hpp"
 #include "demix/scenario/toml_reader.hpp"
@@ -111,10 +115,41 @@ CLI::App* add_resume(CLI::App& app, std::string& dir, RunOptions& opt) {
   return cmd;
 }
 
+/// The options `demix paper` and `demix sweep` share: --seeds, --set, the
+/// schedule, --quiet, --overwrite, --resume. Returns the options whose
+/// presence `given` records (seeds, set).
+std::pair<CLI::Option*, CLI::Option*> add_study_options(CLI::App* cmd, StudyRequest& req) {
+  CLI::Option* seeds =
+      cmd->add_option("--seeds", req.study.seeds,
+                      "Realisations per run, with simulation.seed = seed + 0, 1, ... (default 1: "
+                      "the scenario's seed)")
+          ->check(CLI::Range(1, 100000));
+  CLI::Option* sets = cmd->add_option("--set", req.study.overrides,
+                                      "Override a scenario key in every run (repeatable)")
+                          ->allow_extra_args(false);
+  cmd->add_option("--jobs", req.jobs,
+                  "Runs at a time (default: automatic, README \"Studies\": as many as the cores, "
+                  "or a few more so that no core idles at the end)")
+      ->check(CLI::Range(1, 4096));
+  cmd->add_option("--threads", req.threads,
+                  "OpenMP threads per run (default: the cores / --jobs, at least 1)")
+      ->check(CLI::Range(1, 1024));
+  cmd->add_flag("--quiet", req.quiet, "No progress display");
+  CLI::Option* overwrite = cmd->add_flag("--overwrite", req.overwrite,
+                                         "Replace whatever the folder holds with a new study");
+  cmd->add_flag("--resume", req.resume,
+                "Continue the folder's study with the options it was started with (recorded in "
+                "study.json)")
+      ->excludes(overwrite);
+  return {seeds, sets};
+}
+
 /// `demix paper`; once parsed, paper.given says which study options were given.
-CLI::App* add_paper(CLI::App& app, PaperStudyOptions& paper) {
+CLI::App* add_paper(CLI::App& app, StudyRequest& paper) {
+  paper.out_dir = "out/paper";
+  paper.study.command = "paper";
   paper.study.scenario = DEMIX_SOURCE_DIR "/scenarios/paper.toml";
-  paper.figures_script = DEMIX_SOURCE_DIR "/tools/paper_figures.py";
+  paper.tools_dir = DEMIX_SOURCE_DIR "/tools";
   CLI::App* cmd = app.add_subcommand(
       "paper",
       "Run the paper's study (mu = 0.2, 0.5, 0.8), draw its figures and report; continue the "
@@ -125,19 +160,46 @@ CLI::App* add_paper(CLI::App& app, PaperStudyOptions& paper) {
           ->capture_default_str();
   CLI::Option* quick = cmd->add_flag("--quick", paper.study.quick,
                                      "A short study for a first look (10 s of stirring per run)");
-  CLI::Option* sets = cmd->add_option("--set", paper.study.overrides,
-                                      "Override a scenario key in every run (repeatable)");
-  cmd->add_flag("--quiet", paper.quiet, "No progress display");
-  CLI::Option* overwrite = cmd->add_flag("--overwrite", paper.overwrite,
-                                         "Replace whatever the folder holds with a new study");
-  cmd->add_flag("--resume", paper.resume,
-                "Continue the folder's study with the options it was started with (recorded in "
-                "study.json)")
-      ->excludes(overwrite);
-  cmd->callback([&paper, scenario, quick, sets] {
-    paper.given = {scenario->count() > 0, quick->count() > 0, sets->count() > 0};
+  const auto [seeds, sets] = add_study_options(cmd, paper);
+  cmd->callback([&paper, scenario, quick, seeds = seeds, sets = sets] {
+    paper.given = {scenario->count() > 0, quick->count() > 0, sets->count() > 0, seeds->count() > 0,
+                   false};
   });
   return cmd;
+}
+
+/// `demix sweep`; the --vary texts are parsed into sweep.study.vary.
+CLI::App* add_sweep(CLI::App& app, StudyRequest& sweep, std::vector<std::string>& vary) {
+  sweep.study.command = "sweep";
+  sweep.tools_dir = DEMIX_SOURCE_DIR "/tools";
+  CLI::App* cmd = app.add_subcommand(
+      "sweep",
+      "Run a scenario over a grid of values x seeds, with each measure's ensemble mean and 95 % "
+      "interval (sweep.json) and its figures; continue the folder's sweep if it holds one");
+  CLI::Option* scenario = cmd->add_option("scenario", sweep.study.scenario, "Scenario file (TOML)");
+  CLI::Option* v = cmd->add_option("--vary", vary,
+                                   "section.key=v1,v2,...: a key and its values (repeatable; "
+                                   "the grid is every combination)")
+                       ->allow_extra_args(false);
+  cmd->add_option("--out", sweep.out_dir, "Output folder")->required();
+  const auto [seeds, sets] = add_study_options(cmd, sweep);
+  cmd->callback([&sweep, scenario, v, seeds = seeds, sets = sets] {
+    sweep.given = {scenario->count() > 0, false, sets->count() > 0, seeds->count() > 0,
+                   v->count() > 0};
+  });
+  return cmd;
+}
+
+/// Checks and completes a `demix sweep` command line: a scenario and a grid,
+/// unless --resume takes them from study.json.
+void finish_sweep(StudyRequest& sweep, const std::vector<std::string>& vary) {
+  for (const std::string& text : vary)
+    sweep.study.vary.push_back(parse_vary(text));
+  if (!sweep.resume && !sweep.given.scenario)
+    throw InputError(
+        "demix sweep: no scenario (demix sweep SCENARIO.toml --vary k=v1,v2 --out DIR)");
+  if (!sweep.resume && sweep.study.vary.empty())
+    throw InputError("demix sweep: nothing to vary (give --vary section.key=v1,v2,...)");
 }
 
 /// Runs a command, its errors turned into messages and exit codes.
@@ -178,8 +240,11 @@ int main(int argc, char** argv) {
 
   std::string resume_dir;
   CLI::App* resume_cmd = add_resume(app, resume_dir, opt);
-  PaperStudyOptions paper;
+  StudyRequest paper;
   CLI::App* paper_cmd = add_paper(app, paper);
+  StudyRequest sweep;
+  std::vector<std::string> vary;
+  CLI::App* sweep_cmd = add_sweep(app, sweep, vary);
 
   try {
     app.parse(argc, argv);
@@ -199,6 +264,11 @@ int main(int argc, char** argv) {
     if (*paper_cmd) {
       paper.executable = fs_self();
       return run_paper_study(paper);
+    }
+    if (*sweep_cmd) {
+      finish_sweep(sweep, vary);
+      sweep.executable = fs_self();
+      return run_sweep(sweep);
     }
     return int(kExitFailure);
   });

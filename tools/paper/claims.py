@@ -1,13 +1,22 @@
 """The paper's claims C1-C9 (MODEL.md, "What the paper reports") checked
-against a set of runs, one function per claim; docs/analysis.md states the
-criteria. Each claim is a dict: id, claim, criterion, measured (JSON-safe),
-holds, note."""
+against the ensembles of a study, one function per claim; docs/analysis.md
+states the criteria.
+
+Each claim function looks at one realisation (the runs of one seed across
+the frictions) and gives what it measured and its tests: quantities with a
+criterion (below, above or within). evaluate_claims runs it on every
+realisation and gives each claim as a dict: id, claim, criterion, measured
+(every number as {mean, ci95, n} over the seeds), tests (each: what, mean,
+ci95, n, criterion, verdict, mean_satisfies), verdict ("holds",
+"contradicted", "not resolved": stats.combine of the tests'), mean_satisfies
+(every test's ensemble mean meets its criterion) and note."""
 
 import math
 
 import numpy as np
 
 from .runs import figure_run
+from .stats import Criterion, NOT_RESOLVED, aggregate, combine, interval
 
 PEAK_RATIO_MIN = 10.0         # spectral peak at the bar's period over the local background
 MIN_PERIODS_FOR_SPECTRUM = 5  # bar periods a run needs for the spectral test
@@ -130,13 +139,12 @@ def clean(x):
     return x
 
 
-def increasing(values):
-    return len(values) >= 2 and all(b > a for a, b in zip(values, values[1:]))
-
-
-def claim(cid, text, criterion, measured, holds, note=""):
+def claim(cid, text, criterion, measured, tests, note=""):
+    """One claim on one realisation; tests: [(what, value, Criterion or None)]
+    (a test without a criterion is a component that a claim's ensemble rule
+    combines, see ENSEMBLE_TESTS)."""
     return dict(id=cid, claim=text, criterion=criterion, measured=clean(measured),
-                holds=bool(holds), note=note)
+                tests=[(what, clean(value), c) for what, value, c in tests], note=note)
 
 
 class Study:
@@ -150,7 +158,6 @@ class Study:
         self.key = {r: f"mu={r.mu:g}" for r in runs}
         self.with_ts = [r for r in runs if r.ts is not None and all(c in r.ts for c in self.NEEDED)
                         and len(r.ts["t"]) > 1]
-        self.complete = bool(self.with_ts) and len(self.with_ts) == len(runs)
         self.missing_note = ("" if len(self.with_ts) == len(runs)
                              else "some runs lack timeseries.csv columns")
         self.delta = {}
@@ -163,11 +170,6 @@ class Study:
             self.delta[r] = dict(dy_small=ds, dy_large=dl, dY_small=dys, dY_large=dyl,
                                  window_s=w)
 
-    def all_deltas(self, test):
-        """test(delta) holds for every run (and every run has its deltas)."""
-        return bool(self.delta) and len(self.delta) == len(self.runs) and \
-            all(test(d) for d in self.delta.values())
-
 
 # --------------------------------------------------------------- claims ----
 
@@ -176,7 +178,8 @@ def c1_small_sink(s):
                  f"Δ⟨y_small⟩ < 0 for every μ; {WINDOW_TEXT}",
                  {s.key[r]: {"dy_small_m": d["dy_small"], "dY_small": d["dY_small"],
                              "window_s": d["window_s"]} for r, d in s.delta.items()},
-                 s.all_deltas(lambda d: d["dy_small"] < 0), s.missing_note)
+                 [(f"Δ⟨y_small⟩ (m), {s.key[r]}", s.delta.get(r, {}).get("dy_small"),
+                   Criterion.below(0.0)) for r in s.runs], s.missing_note)
 
 
 def c2_large_rise(s):
@@ -184,49 +187,82 @@ def c2_large_rise(s):
                  f"Δ⟨y_large⟩ > 0 for every μ; {WINDOW_TEXT}",
                  {s.key[r]: {"dy_large_m": d["dy_large"], "dY_large": d["dY_large"]}
                   for r, d in s.delta.items()},
-                 s.all_deltas(lambda d: d["dy_large"] > 0), s.missing_note)
+                 [(f"Δ⟨y_large⟩ (m), {s.key[r]}", s.delta.get(r, {}).get("dy_large"),
+                   Criterion.above(0.0)) for r in s.runs], s.missing_note)
+
+
+def log_ratio(entry):
+    """log10 of a spectral test's peak ratio, or None (not testable)."""
+    r = entry.get("peak_ratio")
+    return math.log10(r) if r is not None and r > 0 else None
+
+
+SPECTRAL_TEST = Criterion.above(math.log10(PEAK_RATIO_MIN))
 
 
 def c3_jagged(s):
-    jag, ok, note = {}, s.complete, s.missing_note
-    for r in s.with_ts:
-        jag[s.key[r]] = {}
+    jag, tests, note = {}, [], s.missing_note
+    for r in s.runs:
+        if r in s.with_ts:
+            jag[s.key[r]] = {}
         for col in ("y_small", "y_large"):
-            entry, passes, testable = spectral_check(r, col)
-            jag[s.key[r]][col] = entry
-            ok = ok and passes
-            note = note if testable else UNTESTABLE_SPECTRUM
+            value = None
+            if r in s.with_ts:
+                entry, _, testable = spectral_check(r, col)
+                jag[s.key[r]][col] = entry
+                value = log_ratio(entry)
+                note = note if testable else UNTESTABLE_SPECTRUM
+            tests.append((f"log10 peak ratio of ⟨{col}⟩, {s.key[r]}", value, SPECTRAL_TEST))
     return claim("C3", "The ⟨y⟩ curves are jagged with the bar's period",
                  "for every μ, ⟨y_small⟩ and ⟨y_large⟩ (linearly detrended) have a spectral "
                  f"peak at the bar frequency f_b or 2 f_b at least {PEAK_RATIO_MIN:g}× the "
                  "median of the neighbouring bins (pure noise exceeds this with probability "
-                 "~0.1 %)", jag, ok, note)
+                 "~0.1 %): log10 of the ratio > 1", jag, tests, note)
 
 
 def c4_stronger_with_mu(s):
-    mus = [r.mu for r in s.runs if r in s.delta]
-    sep = [s.delta[r]["dy_large"] - s.delta[r]["dy_small"] for r in s.runs if r in s.delta]
+    have = [r for r in s.runs if r in s.delta]
+    sep = {r: s.delta[r]["dy_large"] - s.delta[r]["dy_small"] for r in have}
+    tests = [(f"S({s.key[b]}) − S({s.key[a]}) (m)", sep.get(b, float("nan")) - sep.get(a, float("nan")),
+              Criterion.above(0.0)) for a, b in zip(s.runs, s.runs[1:])]
     return claim("C4", "Segregation is stronger for higher μ",
-                 "S(μ) = Δ⟨y_large⟩ − Δ⟨y_small⟩ increases strictly with μ over all runs",
-                 {f"mu={m:g}": {"S_m": x} for m, x in zip(mus, sep)},
-                 len(sep) == len(s.runs) and increasing(sep),
-                 "" if len(sep) >= 2 else FEWER_THAN_TWO)
+                 "S(μ) = Δ⟨y_large⟩ − Δ⟨y_small⟩ increases strictly with μ over all runs: "
+                 "S(μ_next) − S(μ) > 0 for each step in μ (paired by seed)",
+                 {s.key[r]: {"S_m": sep[r]} for r in have}, tests,
+                 "" if len(s.runs) >= 2 else FEWER_THAN_TWO)
 
 
 def c5_large_more_sensitive(s):
     have = [r for r in s.runs if r in s.delta]
-    testable = len(have) >= 2
-    if testable:
-        lo, hi = have[0], have[-1]
-        spread_large = abs(s.delta[hi]["dy_large"] - s.delta[lo]["dy_large"])
-        spread_small = abs(s.delta[hi]["dy_small"] - s.delta[lo]["dy_small"])
-    else:
-        spread_large = spread_small = float("nan")
+    tests = []
+    d_large = d_small = float("nan")
+    if len(s.runs) >= 2:
+        lo, hi = s.runs[0], s.runs[-1]
+        if lo in s.delta and hi in s.delta:
+            d_large = s.delta[hi]["dy_large"] - s.delta[lo]["dy_large"]
+            d_small = s.delta[hi]["dy_small"] - s.delta[lo]["dy_small"]
+        tests = [("change of Δ⟨y_large⟩ from μ_min to μ_max (m)", d_large, None),
+                 ("change of Δ⟨y_small⟩ from μ_min to μ_max (m)", d_small, None)]
     return claim("C5", "The μ dependence of segregation is more pronounced for large particles",
                  "|Δ⟨y_large⟩(μ_max) − Δ⟨y_large⟩(μ_min)| > "
-                 "|Δ⟨y_small⟩(μ_max) − Δ⟨y_small⟩(μ_min)|",
-                 {"spread_large_m": spread_large, "spread_small_m": spread_small},
-                 testable and spread_large > spread_small, "" if testable else FEWER_THAN_TWO)
+                 "|Δ⟨y_small⟩(μ_max) − Δ⟨y_small⟩(μ_min)|; over seeds: Q = σ_L d_L − σ_S d_S > 0, "
+                 "d the two changes per seed, σ the sign of each one's ensemble mean",
+                 {"spread_large_m": abs(d_large), "spread_small_m": abs(d_small),
+                  "change_large_m": d_large, "change_small_m": d_small}, tests,
+                 "" if len(have) >= 2 else FEWER_THAN_TWO)
+
+
+def c5_ensemble(components):
+    """C5 over the seeds: Q_k = σ_L d_L,k − σ_S d_S,k, σ the sign of the
+    ensemble mean of each change (for one seed, |d_L| − |d_S|)."""
+    names = list(components)
+    if len(names) != 2:
+        return []
+    dl, ds = (np.asarray(components[n], dtype=float) for n in names)
+    sl = np.sign(np.nanmean(dl)) if np.isfinite(dl).any() else 1.0
+    ss = np.sign(np.nanmean(ds)) if np.isfinite(ds).any() else 1.0
+    return [("Q = |change of Δ⟨y_large⟩| − |change of Δ⟨y_small⟩| (m)",
+             list(sl * dl - ss * ds), Criterion.above(0.0))]
 
 
 def pb_values(run):
@@ -235,11 +271,14 @@ def pb_values(run):
 
 
 def c6_pb_grows(s):
-    pb = [pb_values(r) for r in s.runs]
-    return claim("C6", "Mixing (P_B) grows with μ", "P_B increases strictly with μ over all runs",
+    pb = {r: pb_values(r) for r in s.runs}
+    tests = [(f"P_B({s.key[b]}) − P_B({s.key[a]}) (m/s)", pb[b][0] - pb[a][0],
+              Criterion.above(0.0)) for a, b in zip(s.runs, s.runs[1:])]
+    return claim("C6", "Mixing (P_B) grows with μ",
+                 "P_B increases strictly with μ over all runs: P_B(μ_next) − P_B(μ) > 0 for "
+                 "each step in μ (paired by seed)",
                  {s.key[r]: {"P_B": v[0], "P_B_x": v[1], "P_B_y": v[2], "P_B_z": v[3]}
-                  for r, v in zip(s.runs, pb)},
-                 increasing([v[0] for v in pb]), "" if len(s.runs) >= 2 else FEWER_THAN_TWO)
+                  for r, v in pb.items()}, tests, "" if len(s.runs) >= 2 else FEWER_THAN_TWO)
 
 
 def correlations(run, entry):
@@ -259,18 +298,21 @@ def correlations(run, entry):
 
 
 def c7_pi_follows_bar(s):
-    follow, ok, note = {}, s.complete, s.missing_note
-    for r in s.with_ts:
-        entry, passes, testable = spectral_check(r, "Pi")
-        ok = ok and passes
-        note = note if testable else UNTESTABLE_SPECTRUM
-        correlations(r, entry)
-        follow[s.key[r]] = entry
+    follow, tests, note = {}, [], s.missing_note
+    for r in s.runs:
+        value = None
+        if r in s.with_ts:
+            entry, _, testable = spectral_check(r, "Pi")
+            note = note if testable else UNTESTABLE_SPECTRUM
+            correlations(r, entry)
+            follow[s.key[r]] = entry
+            value = log_ratio(entry)
+        tests.append((f"log10 peak ratio of Π, {s.key[r]}", value, SPECTRAL_TEST))
     return claim("C7", "Π(t) follows the motion of the bar",
                  f"for every μ, Π(t) (linearly detrended) has a spectral peak at f_b or 2 f_b at "
-                 f"least {PEAK_RATIO_MIN:g}× the median of the neighbouring bins; correlations "
-                 "with the bar's displacement and speed are given for information",
-                 follow, ok, note)
+                 f"least {PEAK_RATIO_MIN:g}× the median of the neighbouring bins (log10 of the "
+                 "ratio > 1); correlations with the bar's displacement and speed are given for "
+                 "information", follow, tests, note)
 
 
 def cell_speeds(run):
@@ -304,15 +346,18 @@ CELL_RULE = (f"over cells holding at least {CELL_COUNT_FRACTION:g}× the median 
 def c8_xy_speeds(s, speeds):
     fr = figure_run(s.runs)
     e = speeds.get(s.key[fr], {}) if fr else {}
-    vxy, dist = e.get("max_speed_xy_m_s"), e.get("xy_max_distance_to_bar_edge_path_m")
     return claim("C8", "Time-averaged velocities reach ~1e-3 m/s in the x-y plane, near the edge "
                  "of the moving bar",
                  f"for the μ = {fr.mu:g} run (the one drawn in Fig. 4): the largest x-y cell "
                  f"speed {CELL_RULE} lies in [{XY_SPEED_RANGE[0]:g}, {XY_SPEED_RANGE[1]:g}] m/s "
                  f"and its cell is within {EDGE_DISTANCE_MAX:g} m of the path of the bar's "
                  "leading top edge" if fr else "no runs",
-                 speeds, vxy is not None and dist is not None and
-                 XY_SPEED_RANGE[0] <= vxy <= XY_SPEED_RANGE[1] and dist <= EDGE_DISTANCE_MAX,
+                 speeds,
+                 [("largest x-y cell speed (m/s)", e.get("max_speed_xy_m_s"),
+                   Criterion.within(*XY_SPEED_RANGE)),
+                  ("its distance to the path of the bar's edge (m)",
+                   e.get("xy_max_distance_to_bar_edge_path_m"),
+                   Criterion.below(EDGE_DISTANCE_MAX))],
                  "the cells below the bar's top are swept by it: particles are there only part "
                  "of the time and then move with the bar; max_speed_xy_above_bar_m_s (cells "
                  "above the bar's top) is given for comparison, not judged")
@@ -327,14 +372,67 @@ def c9_xz_speeds(s, speeds):
                  f"[{XZ_SPEED_RANGE[0]:g}, {XZ_SPEED_RANGE[1]:g}] m/s and below the x-y maximum"
                  if fr else "no runs",
                  {k: {"max_speed_xz_m_s": v.get("max_speed_xz_m_s")} for k, v in speeds.items()},
-                 vxz is not None and vxy is not None and
-                 XZ_SPEED_RANGE[0] <= vxz <= XZ_SPEED_RANGE[1] and vxz < vxy)
+                 [("largest x-z cell speed (m/s)", vxz, Criterion.within(*XZ_SPEED_RANGE)),
+                  ("largest x-y minus largest x-z cell speed (m/s)",
+                   vxy - vxz if vxy is not None and vxz is not None else None,
+                   Criterion.above(0.0))])
 
 
-def evaluate_claims(runs):
-    """C1-C9 for the runs (sorted by μ), in order."""
+CLAIMS = [c1_small_sink, c2_large_rise, c3_jagged, c4_stronger_with_mu,
+          c5_large_more_sensitive, c6_pb_grows, c7_pi_follows_bar, c8_xy_speeds, c9_xz_speeds]
+# Claims whose tests over the seeds are made from per-seed components.
+ENSEMBLE_TESTS = {"C5": c5_ensemble}
+
+
+def claims_of_realisation(runs):
+    """C1-C9 on one realisation (one run per friction, sorted by μ)."""
     s = Study(runs)
     speeds = {s.key[r]: cell_speeds(r) for r in runs}
-    return [c1_small_sink(s), c2_large_rise(s), c3_jagged(s), c4_stronger_with_mu(s),
-            c5_large_more_sensitive(s), c6_pb_grows(s), c7_pi_follows_bar(s),
-            c8_xy_speeds(s, speeds), c9_xz_speeds(s, speeds)]
+    return [f(s, speeds) if f in (c8_xy_speeds, c9_xz_speeds) else f(s) for f in CLAIMS]
+
+
+def ensemble_test(what, values, criterion):
+    st = interval(values)
+    return dict(what=what, mean=st["mean"], ci95=st["ci95"], n=st["n"],
+                criterion=criterion.text(), verdict=criterion.verdict(st["ci95"]),
+                mean_satisfies=criterion.satisfied(st["mean"]))
+
+
+def ensemble_claim(per_seed):
+    """One claim over the realisations (its per-seed dicts, in seed order)."""
+    first = per_seed[0]
+    names = []
+    for c in per_seed:
+        names += [t[0] for t in c["tests"] if t[0] not in names]
+    values = {n: [] for n in names}
+    criteria = {}
+    for c in per_seed:
+        got = {what: (v, crit) for what, v, crit in c["tests"]}
+        for n in names:
+            v, crit = got.get(n, (None, None))
+            values[n].append(v)
+            criteria[n] = criteria.get(n) or crit
+    tests = [(n, values[n], criteria[n]) for n in names if criteria[n] is not None]
+    if first["id"] in ENSEMBLE_TESTS:
+        tests += ENSEMBLE_TESTS[first["id"]]({n: values[n] for n in names
+                                              if criteria[n] is None})
+    judged = [ensemble_test(*t) for t in tests]
+    verdict = combine(t["verdict"] for t in judged)
+    n = max((t["n"] for t in judged), default=0)
+    note = first["note"]
+    if judged and n < 2:
+        note = "; ".join(x for x in (note, "one realisation (n = 1): no interval, so no "
+                                     "verdict; mean_satisfies tells whether the single value "
+                                     "meets the criterion") if x)
+    return dict(id=first["id"], claim=first["claim"], criterion=first["criterion"],
+                measured=clean(aggregate([c["measured"] for c in per_seed])),
+                tests=clean(judged), verdict=verdict if judged else NOT_RESOLVED,
+                mean_satisfies=bool(judged) and all(t["mean_satisfies"] for t in judged),
+                note=note)
+
+
+def evaluate_claims(realisations):
+    """C1-C9 over the realisations (each a list of runs sorted by μ, one list
+    per seed), in order."""
+    per_seed = [claims_of_realisation(runs) for runs in realisations if runs]
+    return [ensemble_claim([claims[i] for claims in per_seed]) for i in range(len(CLAIMS))]

@@ -1,4 +1,6 @@
-"""The paper's Figs. 2-9 from a set of runs (docs/analysis.md). Every figure
+"""The paper's Figs. 2-9 from the ensembles of a study (docs/analysis.md).
+Figs. 2-4 show one run (seed 0 of μ = 0.5); Figs. 5-9 the ensemble mean over
+the seeds with its 95 % band (stats.band; no band for one seed). Every figure
 function appends the names of the files it wrote to `drawn` and draws nothing
 when its inputs are missing (the run records them as problems)."""
 
@@ -15,6 +17,7 @@ from matplotlib.colors import LogNorm  # noqa: E402
 from matplotlib.patches import Circle, Polygon, Rectangle  # noqa: E402
 
 from .runs import figure_run, get  # noqa: E402
+from .stats import band, interval  # noqa: E402
 
 MU_COLOURS = ["tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple"]
 
@@ -233,20 +236,31 @@ def fig4_field(run, plane, letter, outdir, drawn):
 
 # -------------------------------------------------------- Figs. 5 to 9 ----
 
-def time_series_figure(runs, outdir, drawn, name, columns, ylabel, styles=("-", "--", ":")):
+def seeds_text(ensemble):
+    n = len(ensemble.runs)
+    return "" if n == 1 else f" (mean of {n} seeds, 95 % band)"
+
+
+def plot_band(ax, t, values, colour, style="-", label=None, lw=0.9):
+    """The mean of the rows of `values` against t, with its 95 % band."""
+    mean, lo, hi = band(values)
+    ax.plot(t, mean, style, color=colour, lw=lw, label=label)
+    if values.shape[0] > 1:
+        ax.fill_between(t, lo, hi, color=colour, alpha=0.2, lw=0)
+
+
+def time_series_figure(ensembles, outdir, drawn, name, columns, ylabel,
+                       styles=("-", "--", ":")):
     fig, ax = plt.subplots(figsize=(8, 4.5))
     any_drawn = False
-    for k, run in enumerate(runs):
-        ts = run.ts
-        if ts is None:
-            continue
+    for k, e in enumerate(ensembles):
         for col, style in zip(columns, styles):
-            if col not in ts:
-                run.problems.append(f"{run.name}: timeseries.csv has no column {col}")
+            t, values = e.series(col)
+            if t is None:
                 continue
             label = col.replace("_", " ")
-            ax.plot(ts["t"], ts[col], style, color=MU_COLOURS[k % len(MU_COLOURS)], lw=0.9,
-                    label=f"{label}, μ = {run.mu:g}")
+            plot_band(ax, t, values, MU_COLOURS[k % len(MU_COLOURS)], style,
+                      f"{label}, μ = {e.mu:g}{seeds_text(e)}")
             any_drawn = True
     if not any_drawn:
         plt.close(fig)
@@ -258,21 +272,22 @@ def time_series_figure(runs, outdir, drawn, name, columns, ylabel, styles=("-", 
     save(fig, outdir, name, drawn)
 
 
-def fig8_mixing(runs, outdir, drawn):
-    with_ts = [r for r in runs if r.ts is not None and "Pi" in r.ts]
+def fig8_mixing(ensembles, outdir, drawn):
+    with_ts = [(e, *e.series("Pi")) for e in ensembles]
+    with_ts = [x for x in with_ts if x[1] is not None]
     if not with_ts:
         return
     fig, axs = plt.subplots(len(with_ts), 1, figsize=(8, 2.3 * len(with_ts) + 0.8), sharex=True,
                             squeeze=False)
-    for k, (ax, run) in enumerate(zip(axs[:, 0], with_ts)):
-        ts = run.ts
-        ax.plot(ts["t"], ts["Pi"], color=MU_COLOURS[k % len(MU_COLOURS)], lw=0.8,
-                label=f"Π(t), μ = {run.mu:g}")
+    for k, (ax, (e, t, values)) in enumerate(zip(axs[:, 0], with_ts)):
+        plot_band(ax, t, values, MU_COLOURS[k % len(MU_COLOURS)], lw=0.8,
+                  label=f"Π(t), μ = {e.mu:g}{seeds_text(e)}")
         ax.set_ylabel("Π (m/s)")
+        run = e.first
         displacement = run.stirrer.series() if run.stirrer else None
         if displacement is not None:
             tw = ax.twinx()
-            tw.plot(ts["t"], displacement, color="0.6", lw=0.6)
+            tw.plot(run.ts["t"], displacement, color="0.6", lw=0.6)
             tw.set_ylabel("bar displ. (m)", color="0.5", fontsize=8)
         ax.legend(fontsize=7, loc="upper left")
         ax.grid(alpha=0.3)
@@ -285,15 +300,28 @@ def pb_values(run):
     return [float(s.get(k, float("nan"))) for k in ("P_B", "P_B_x", "P_B_y", "P_B_z")]
 
 
-def fig9_pb(runs, outdir, drawn):
-    if not runs:
+def error_bars(stats):
+    """(means, lower and upper error lengths) of interval() results; no bar
+    where the interval is undefined."""
+    mean = np.array([np.nan if x["mean"] is None else x["mean"] for x in stats])
+    lo = np.array([0.0 if x["ci95"][0] is None else x["mean"] - x["ci95"][0] for x in stats])
+    hi = np.array([0.0 if x["ci95"][1] is None else x["ci95"][1] - x["mean"] for x in stats])
+    return mean, np.vstack([lo, hi])
+
+
+def fig9_pb(ensembles, outdir, drawn):
+    if not ensembles:
         return
-    mu = [r.mu for r in runs]
-    vals = np.array([pb_values(r) for r in runs])
+    mu = [e.mu for e in ensembles]
     fig, ax = plt.subplots(figsize=(6, 4.5))
     for k, (label, marker) in enumerate((("P_B", "o"), ("P_B,x", "s"), ("P_B,y", "^"),
                                          ("P_B,z", "v"))):
-        ax.plot(mu, vals[:, k], marker=marker, label=label)
+        stats = [interval([pb_values(r)[k] for r in e.runs]) for e in ensembles]
+        mean, err = error_bars(stats)
+        ax.errorbar(mu, mean, yerr=err, marker=marker, capsize=3, label=label)
+    n = sorted({len(e.runs) for e in ensembles})
+    if n != [1]:
+        ax.set_title(f"mean over {'/'.join(map(str, n))} seeds, 95 % interval", fontsize=9)
     ax.set_xlabel("dynamic friction coefficient μ")
     ax.set_ylabel("total mixing coefficient (m/s)")
     ax.legend(fontsize=8)
@@ -303,10 +331,11 @@ def fig9_pb(runs, outdir, drawn):
 
 # ---------------------------------------------------------------- all ----
 
-def draw_all(runs, outdir):
+def draw_all(ensembles, outdir):
     """Every figure into outdir/figures/; returns the file names drawn."""
     os.makedirs(os.path.join(outdir, "figures"), exist_ok=True)
     drawn = []
+    runs = [e.first for e in ensembles]
     fr = figure_run(runs)
     fig2_packings(fr, outdir, drawn)
     fig2b_trajectories(fr, outdir, drawn)
@@ -314,13 +343,13 @@ def draw_all(runs, outdir):
     fig3_histogram(fr, outdir, drawn)
     for plane, letter in (("xy", "a"), ("xz", "b"), ("yz", "c")):
         fig4_field(fr, plane, letter, outdir, drawn)
-    time_series_figure(runs, outdir, drawn, "fig5_mean_height.png",
+    time_series_figure(ensembles, outdir, drawn, "fig5_mean_height.png",
                        ("y_small", "y_large", "y_all"), "mean height ⟨y⟩ (m)")
-    time_series_figure(runs, outdir, drawn, "fig6_bed_height.png", ("H_PB",),
+    time_series_figure(ensembles, outdir, drawn, "fig6_bed_height.png", ("H_PB",),
                        "bed height H_PB (m)")
-    time_series_figure(runs, outdir, drawn, "fig7_normalised_height.png",
+    time_series_figure(ensembles, outdir, drawn, "fig7_normalised_height.png",
                        ("Y_small", "Y_large", "Y_all"),
                        "normalised height ⟨Y⟩ = ⟨y⟩ / H_PB")
-    fig8_mixing(runs, outdir, drawn)
-    fig9_pb(runs, outdir, drawn)
+    fig8_mixing(ensembles, outdir, drawn)
+    fig9_pb(ensembles, outdir, drawn)
     return drawn

@@ -1,5 +1,6 @@
 """The report: report.html (every figure with the paper's caption, the claims
-table, the parameters of every run) and claims.json (docs/analysis.md)."""
+table with each claim's verdict over the seeds, the parameters of every run)
+and claims.json (docs/analysis.md)."""
 
 import html
 import json
@@ -7,6 +8,7 @@ import os
 
 from .claims import clean
 from .runs import get
+from .stats import CONTRADICTED, HOLDS, INTERVAL_TEXT, aggregate, is_number
 
 # The paper's captions, copied from the text (../shared/paper).
 CAPTIONS = {
@@ -51,6 +53,10 @@ OUR_NOTES = {
     "fig4": "Ours: arrows are the mean in-plane velocity of each 0.01 m cell over all samples "
             "and the transverse direction, coloured by speed; empty cells are not drawn.",
 }
+# Figs. 5-9 with several seeds.
+ENSEMBLE_FIGURES = ("fig5", "fig6", "fig7", "fig8", "fig9")
+ENSEMBLE_NOTE = ("With several seeds: the mean over the seeds, its 95 % band shaded (Fig. 9: "
+                 "error bars); Figs. 2-4 show seed 0.")
 
 # (key, label): a top-level key of summary.json, or "scenario:" and a dotted
 # key of the resolved scenario.
@@ -67,6 +73,22 @@ RUN_FIELDS = [("scenario:material.friction", "μ (material.friction)"),
               ("P_B_z", "P_B,z (m/s)"), ("quick", "quick")]
 
 
+def is_stat(v):
+    return isinstance(v, dict) and set(v) == {"mean", "ci95", "n"}
+
+
+def fmt_stat(v):
+    """mean [lo, hi] (n = k); the mean alone for n = 1; "none" for n = 0."""
+    if v["mean"] is None:
+        return "none"
+    lo, hi = v["ci95"]
+    if lo is None or hi is None:
+        return f"{v['mean']:.4g} (n = {v['n']})"
+    if lo == hi:
+        return f"{v['mean']:.4g} (n = {v['n']}, all equal)"
+    return f"{v['mean']:.4g} [{lo:.4g}, {hi:.4g}] (n = {v['n']})"
+
+
 def fmt_value(v):
     if isinstance(v, bool) or v is None:
         return str(v)
@@ -74,6 +96,8 @@ def fmt_value(v):
         return str(v)
     if isinstance(v, float):
         return f"{v:.4g}"
+    if is_stat(v):
+        return fmt_stat(v)
     if isinstance(v, dict):
         return "; ".join(f"{k}: {fmt_value(x)}" for k, x in v.items())
     if isinstance(v, list):
@@ -83,7 +107,7 @@ def fmt_value(v):
 
 def measured_cell(measured):
     """Measured values for the claims table, one top-level entry per line."""
-    if isinstance(measured, dict):
+    if isinstance(measured, dict) and not is_stat(measured):
         return "<br>".join(html.escape(f"{k}: {fmt_value(v)}") for k, v in measured.items())
     return html.escape(fmt_value(measured))
 
@@ -103,7 +127,7 @@ def report_head(quick, problems):
            "padding:3px 6px;vertical-align:top}",
            ".quick{background:#fdd;border:3px solid #c00;padding:1em;font-size:120%}",
            ".problems{background:#ffd;border:2px solid #aa0;padding:.5em}",
-           ".yes{background:#dfd}.no{background:#fdd}figure{margin:1.5em 0}",
+           ".yes{background:#dfd}.no{background:#fdd}.open{background:#eee}figure{margin:1.5em 0}",
            "img{max-width:100%}figcaption{font-size:90%}pre{font-size:80%;background:#f4f4f4;"
            "padding:.5em;overflow:auto}</style></head><body>",
            "<h1>Mixing and segregation of granular material: reproduction of Džiugys et al. "
@@ -120,16 +144,36 @@ def report_head(quick, problems):
     return out
 
 
-def claims_table(claims):
+VERDICT_CLASS = {HOLDS: "yes", CONTRADICTED: "no"}
+
+
+def tests_cell(tests):
     e = html.escape
-    out = ["<h2>The paper's claims</h2><table><tr><th>#</th><th>claim</th><th>criterion"
-           "</th><th>measured</th><th>holds</th></tr>"]
+    return "<br>".join(
+        f"{e(t['what'])}: {e(fmt_stat(t))} {e(t['criterion'])}: <b>{e(t['verdict'])}</b>"
+        for t in tests)
+
+
+def claims_table(claims, seeds):
+    e = html.escape
+    out = ["<h2>The paper's claims</h2>",
+           f"<p>Each number is the {e(INTERVAL_TEXT)}: mean [95 % interval] (n seeds). A test "
+           "<b>holds</b> when its interval lies wholly on the claim's side, is "
+           "<b>contradicted</b> when it lies wholly on the other, and is <b>not resolved</b> "
+           "when it straddles the bound (or n = 1: one realisation gives no interval). A claim "
+           "holds when all its tests hold, is contradicted when any is, and is not resolved "
+           f"otherwise. This study: {e(seeds)}.</p>",
+           "<table><tr><th>#</th><th>claim</th><th>criterion</th><th>tests over the seeds</th>"
+           "<th>verdict</th><th>measured</th></tr>"]
     for c in claims:
-        cls = "yes" if c["holds"] else "no"
+        cls = VERDICT_CLASS.get(c["verdict"], "open")
         note = f"<br><i>{e(c['note'])}</i>" if c["note"] else ""
+        mean = "the means meet the criterion" if c["mean_satisfies"] else \
+            "the means do not meet the criterion"
         out.append(f"<tr><td>{c['id']}</td><td>{e(c['claim'])}</td><td>{e(c['criterion'])}</td>"
-                   f"<td>{measured_cell(c['measured'])}</td><td class='{cls}'>"
-                   f"{'yes' if c['holds'] else 'no'}{note}</td></tr>")
+                   f"<td>{tests_cell(c['tests'])}</td><td class='{cls}'><b>{e(c['verdict'])}"
+                   f"</b><br>({mean}){note}</td><td><details><summary>values</summary>"
+                   f"{measured_cell(c['measured'])}</details></td></tr>")
     out.append("</table>")
     return out
 
@@ -141,32 +185,47 @@ def figure_list(drawn):
         if name not in drawn:
             out.append(f"<p><i>{e(name)}: not drawn (inputs missing).</i></p>")
             continue
-        extra = " ".join(x for x in (ours, OUR_NOTES.get(cap, "")) if x)
+        extra = " ".join(x for x in (ours, OUR_NOTES.get(cap, ""),
+                                     ENSEMBLE_NOTE if cap in ENSEMBLE_FIGURES else "") if x)
         out.append(f"<figure><img src='figures/{e(name)}' alt='{e(name)}'><figcaption>"
                    f"<b>Paper:</b> {e(CAPTIONS[cap])}<br><b>Here:</b> {e(extra)}"
                    "</figcaption></figure>")
     return out
 
 
-def run_parameters(runs):
+def ensemble_field(ensemble, key):
+    """A run field over the seeds: the value if every seed has it, else its
+    interval."""
+    values = [run_field(r, key) for r in ensemble.runs]
+    if all(v == values[0] for v in values):
+        return values[0]
+    if key.startswith("scenario:") or not all(is_number(v) for v in values):
+        return values  # an input that the seeds change (the seed itself): each
+    return aggregate(values)
+
+
+def run_parameters(ensembles):
     e = html.escape
     out = ["<h2>Parameters of the runs</h2><table><tr><th></th>"]
-    out += [f"<th>μ = {r.mu:g} ({e(r.name)})</th>" for r in runs]
+    out += [f"<th>μ = {x.mu:g} ({e(x.name)}, {len(x.runs)} seed{'s' if len(x.runs) > 1 else ''})"
+            "</th>" for x in ensembles]
     out.append("</tr>")
-    for k, label in RUN_FIELDS:
+    for k, label in RUN_FIELDS + [("scenario:simulation.seed", "simulation.seed")]:
         out.append(f"<tr><td>{e(label)}</td>")
-        out += [f"<td>{e(fmt_value(run_field(r, k)))}</td>" for r in runs]
+        out += [f"<td>{e(fmt_value(ensemble_field(x, k)))}</td>" for x in ensembles]
         out.append("</tr>")
-    out.append("</table>")
-    for r in runs:
+    out.append("</table><p>A value that differs between the seeds is given as its mean "
+               "[95 % interval] (n).</p>")
+    for x in ensembles:
+        r = x.first
         out.append(f"<details><summary>Resolved scenario of {e(r.name)}</summary><pre>"
                    f"{e(json.dumps(r.scenario, indent=2))}</pre></details>")
     return out
 
 
-def write_report(outdir, runs, claims, drawn, problems, quick):
-    out = (report_head(quick, problems) + claims_table(claims) + figure_list(drawn)
-           + run_parameters(runs) + ["</body></html>"])
+def write_report(outdir, ensembles, claims, drawn, problems, quick, seeds):
+    out = (report_head(quick, problems) + claims_table(claims, seeds) + figure_list(drawn)
+           + run_parameters(ensembles) + ["</body></html>"])
     tmp = os.path.join(outdir, "report.html.tmp")
     with open(tmp, "w", encoding="utf-8") as f:
         f.write("\n".join(out))

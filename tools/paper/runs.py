@@ -2,7 +2,10 @@
 summary with the resolved scenario, the time series and the analysis files,
 read lazily; a missing or unreadable input is recorded in `problems`, never
 raised. The bodies come from the run's own description (the resolved scenario
-in summary.json) and their displacements from its time series."""
+in summary.json) and their displacements from its time series.
+
+A study holds one Ensemble per friction value: the run in mu<μ>/ (one seed)
+or the runs in mu<μ>/seed<k>/ (`demix paper --seeds K`)."""
 
 import json
 import os
@@ -111,16 +114,19 @@ class Body:
 
 
 class Run:
-    """One run folder; inputs are read lazily and a missing one is recorded."""
+    """One run folder; inputs are read lazily and a missing one is recorded.
+    `name` is its folder in the study ("mu0.2" or "mu0.2/seed1")."""
 
-    def __init__(self, folder, problems):
+    def __init__(self, folder, problems, name=None, seed_index=0):
         self.folder = folder
-        self.name = os.path.basename(os.path.normpath(folder))
+        self.name = name or os.path.basename(os.path.normpath(folder))
+        self.seed_index = seed_index
         self.problems = problems
         with open(os.path.join(folder, "summary.json")) as f:
             self.summary = json.load(f)
         self.scenario = self.summary.get("scenario", {})
         mu = get(self.scenario, "material.friction")
+        self.seed = get(self.scenario, "simulation.seed")
         if mu is None:
             m = re.search(r"mu([0-9.]+)", self.name)
             mu = float(m.group(1)) if m else float("nan")
@@ -187,22 +193,84 @@ class Run:
         return a, b, f[cols[2]], f[cols[3]], f["count"], cell
 
 
-def load_runs(outdir, problems):
-    """The mu*/ run folders of a study, sorted by friction."""
-    runs = []
+class Ensemble:
+    """The realisations (seeds) of one friction value, in seed order."""
+
+    def __init__(self, name, runs):
+        self.name = name
+        self.runs = runs
+        self.mu = runs[0].mu
+
+    @property
+    def first(self):
+        return self.runs[0]
+
+    def series(self, column):
+        """(t, values): the time of the first run with the column and a
+        (runs with the column) × samples array, cut to the shortest series; or
+        (None, None). A run without the column is recorded as a problem."""
+        rows, t = [], None
+        for r in self.runs:
+            ts = r.ts
+            if ts is None:
+                continue
+            if column not in ts:
+                r.problems.append(f"{r.name}: timeseries.csv has no column {column}")
+                continue
+            rows.append(ts[column])
+            t = ts["t"] if t is None or len(ts["t"]) < len(t) else t
+        if not rows:
+            return None, None
+        n = min(len(x) for x in rows)
+        return t[:n], np.array([x[:n] for x in rows])
+
+
+SEED_FOLDER = re.compile(r"seed([0-9]+)")
+
+
+def load_ensembles(outdir, problems):
+    """The mu*/ folders of a study as ensembles, sorted by friction: a folder
+    with summary.json is one run, else its seed<k>/ subfolders are the
+    realisations (those without summary.json skipped, as problems)."""
+    ensembles = []
     for entry in sorted(os.listdir(outdir)):
         folder = os.path.join(outdir, entry)
         if not os.path.isdir(folder) or not entry.startswith("mu"):
             continue
-        if not os.path.exists(os.path.join(folder, "summary.json")):
-            problems.append(f"{entry}: no summary.json, folder skipped")
-            continue
-        try:
-            runs.append(Run(folder, problems))
-        except (OSError, ValueError) as e:
-            problems.append(f"{entry}: unreadable summary.json: {e}")
-    runs.sort(key=lambda r: r.mu)
-    return runs
+        if os.path.exists(os.path.join(folder, "summary.json")):
+            candidates = [(folder, entry, 0)]
+        else:
+            seeds = sorted((int(m.group(1)), f) for f in os.listdir(folder)
+                           if (m := SEED_FOLDER.fullmatch(f))
+                           and os.path.isdir(os.path.join(folder, f)))
+            candidates = [(os.path.join(folder, f), f"{entry}/{f}", k) for k, f in seeds]
+            if not candidates:
+                problems.append(f"{entry}: no summary.json, folder skipped")
+        runs = []
+        for path, name, k in candidates:
+            if not os.path.exists(os.path.join(path, "summary.json")):
+                problems.append(f"{name}: no summary.json, folder skipped")
+                continue
+            try:
+                runs.append(Run(path, problems, name, k))
+            except (OSError, ValueError) as e:
+                problems.append(f"{name}: unreadable summary.json: {e}")
+        if runs:
+            ensembles.append(Ensemble(entry, runs))
+    ensembles.sort(key=lambda e: e.mu)
+    return ensembles
+
+
+def realisations(ensembles):
+    """The study seed by seed: for each seed index k, the runs of seed k
+    across the frictions (sorted by μ; a friction without it left out)."""
+    seeds = sorted({r.seed_index for e in ensembles for r in e.runs})
+    return [[r for e in ensembles for r in e.runs if r.seed_index == k] for k in seeds]
+
+
+def load_runs(outdir, problems):
+    """The first realisation of each friction, sorted by friction."""
+    return [e.first for e in load_ensembles(outdir, problems)]
 
 
 def figure_run(runs):

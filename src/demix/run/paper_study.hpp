@@ -1,56 +1,35 @@
-// `demix paper`: the paper's study end to end. Runs the scenario for the three
-// friction coefficients side by side (one process each, one thread each: the
-// runs share the cores without talking to each other), then draws the figures
-// and the report with tools/paper_figures.py.
+// `demix paper`: the paper's study end to end. The sweep (sweep.hpp) of
+// material.friction over 0.2, 0.5 and 0.8, each with --seeds realisations,
+// into DIR/mu0.2, ... (DIR/mu0.2/seed0, ... with --seeds > 1), then the
+// figures, the claims and the report with tools/paper_figures.py.
 //
-// A study is never thrown away unless asked (README.md, "demix paper"):
+// A study is never thrown away unless asked (README.md, "Studies"):
 // DIR/study.json records the options the study was started with, its status
 // and its wall time over every session. Without --overwrite, a folder that
 // holds the same study is continued (runs with a checkpoint resumed, complete
 // ones kept, the others started again) or, complete, left alone; a folder that
 // holds another study or something else is refused (exit 2). --resume
-// continues the folder's study with the options it records.
+// continues the folder's study with the options study.json records.
 #pragma once
 
 #include <string>
 #include <vector>
 
+#include "demix/run/sweep.hpp"
+
 namespace demix {
 
-/// What defines a study: recorded in study.json when it starts, and what a
-/// continuation must agree with.
-struct StudyOptions {
-  std::string scenario;                ///< the study's scenario (scenarios/paper.toml)
-  bool quick = false;                  ///< a short study for a first look
-  std::vector<std::string> overrides;  ///< extra --set for every run
-  bool operator==(const StudyOptions&) const = default;
-};
-
-struct PaperStudyOptions {
-  std::string out_dir = "out/paper";  ///< DIR: DIR/mu0.2, ..., DIR/figures, DIR/report.html
-  StudyOptions study;
-  /// Which of `study` the command line gave: --resume takes the others from
-  /// study.json, and refuses given ones that differ from it.
-  struct Given {
-    bool scenario = false, quick = false, overrides = false;
-  } given;
-  std::vector<double> frictions{0.2, 0.5, 0.8};
-  bool quiet = false;
-  bool overwrite = false;  ///< replace whatever the folder holds
-  /// Continue the folder's study with the options study.json records.
-  bool resume = false;
-  std::string executable;      ///< this program (for the child runs)
-  std::string figures_script;  ///< tools/paper_figures.py
-};
+/// The friction coefficients of the paper's study.
+inline const std::vector<double> kPaperFrictions{0.2, 0.5, 0.8};
 
 /// Duration and snapshot of a --quick study: half a bar period, so that the
 /// bar ends at its right-most position.
 inline constexpr double kQuickDuration = 10.0;
 
-/// Runs, continues or (complete) reports the study; returns the process exit
-/// code: 0 when every run and the figures succeeded, 128 + the signal when a
-/// SIGINT or SIGTERM stopped it (resumable), 1 when a run or the figures
-/// failed. Throws InputError (exit 2) for a folder or options it refuses.
-int run_paper_study(const PaperStudyOptions& opt);
+/// The paper's grid (labels mu0.2, ...), the --quick settings and the report.
+StudyDesign paper_design(const StudyOptions& o, const StudyRequest& req);
+
+/// Runs, continues or (complete) reports the study (run_study).
+int run_paper_study(const StudyRequest& req);
 
 }  // namespace demix

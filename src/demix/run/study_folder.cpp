@@ -41,6 +41,8 @@ std::string read_text(const fs::path& file) {
 
 // --- study.json: the record of the study's sessions ---
 
+/// The options a study.json records; a study.json of an older demix records
+/// neither the command (a paper study), the seeds (1) nor a grid (none).
 std::optional<StudyOptions> options_of(const Json& j) {
   const Json* scenario = j.find("scenario");
   const Json* quick = j.find("quick");
@@ -55,6 +57,20 @@ std::optional<StudyOptions> options_of(const Json& j) {
     if (!s.as_string()) return std::nullopt;
     o.overrides.push_back(*s.as_string());
   }
+  if (const Json* c = j.find("command"); c && c->as_string()) o.command = *c->as_string();
+  if (const Json* k = j.find("seeds"); k && k->as_number()) o.seeds = int(*k->as_number());
+  if (const Json* vary = j.find("vary"); vary && vary->as_array())
+    for (const Json& v : *vary->as_array()) {
+      const Json* key = v.find("key");
+      const Json* values = v.find("values");
+      if (!key || !key->as_string() || !values || !values->as_array()) return std::nullopt;
+      Vary x{*key->as_string(), {}};
+      for (const Json& value : *values->as_array()) {
+        if (!value.as_string()) return std::nullopt;
+        x.values.push_back(*value.as_string());
+      }
+      o.vary.push_back(x);
+    }
   return o;
 }
 
@@ -77,9 +93,12 @@ StudyRecord read_record(const fs::path& file) {
   r.sessions = int(number(j.find("sessions")));
   r.wall_seconds = number(j.find("wall_seconds"));
   if (const Json* runs = j.find("runs"); runs && runs->as_array())
-    for (const Json& run : *runs->as_array())
-      if (const Json* mu = run.find("friction"); mu && mu->as_number())
-        r.run_wall_seconds[run_label(*mu->as_number())] = number(run.find("wall_seconds"));
+    for (const Json& run : *runs->as_array()) {
+      const Json* mu = run.find("friction");  // an older demix's record
+      const std::string name =
+          mu && mu->as_number() ? run_label(*mu->as_number()) : text(run.find("name"));
+      if (!name.empty()) r.run_wall_seconds[name] = number(run.find("wall_seconds"));
+    }
   return r;
 }
 
@@ -92,16 +111,25 @@ enum class Holds {
   kOther,       ///< something else
 };
 
-Holds inspect(const PaperStudyOptions& opt, StudyRecord& record) {
-  const fs::path dir(opt.out_dir);
+/// Whether a folder, or one of its subfolders (a run's seeds), holds a run.
+bool holds_run(const fs::path& dir) {
+  if (run_started(dir.string())) return true;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.is_directory(ec) && run_started(e.path().string())) return true;
+  return false;
+}
+
+Holds inspect(const StudyRequest& req, StudyRecord& record) {
+  const fs::path dir(req.out_dir);
   std::error_code ec;
   if (!fs::exists(dir, ec) || fs::is_empty(dir, ec)) return Holds::kNothing;
   if (fs::exists(dir / kStudyFile, ec)) {
     record = read_record(dir / kStudyFile);
     return record.has_options ? Holds::kStudy : Holds::kUnrecorded;
   }
-  for (double mu : opt.frictions)
-    if (run_started((dir / run_label(mu)).string())) return Holds::kUnrecorded;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.is_directory(ec) && holds_run(e.path())) return Holds::kUnrecorded;
   return Holds::kOther;
 }
 
@@ -118,11 +146,26 @@ std::string sets_text(const std::vector<std::string>& sets) {
   return s;
 }
 
+std::string vary_text(const std::vector<Vary>& vary) {
+  if (vary.empty()) return "no --vary";
+  std::string s;
+  for (const Vary& v : vary) {
+    std::string values;
+    for (const auto& x : v.values)
+      values += (values.empty() ? "" : ",") + x;
+    s += fmt::format("{}--vary {}={}", s.empty() ? "" : " ", v.key, values);
+  }
+  return s;
+}
+
 /// How `asked` differs from the study's options `had`, in command-line words;
 /// only the options `compare` selects.
 std::string differences(const StudyOptions& asked, const StudyOptions& had,
-                        const PaperStudyOptions::Given& compare) {
+                        const StudyRequest::Given& compare) {
   std::vector<std::string> d;
+  if (asked.command != had.command)
+    d.push_back(
+        fmt::format("demix {} (the folder holds a study of demix {})", asked.command, had.command));
   if (compare.scenario && !same_file(asked.scenario, had.scenario))
     d.push_back(fmt::format("--scenario {} (the study's: {})", asked.scenario, had.scenario));
   if (compare.quick && asked.quick != had.quick)
@@ -131,6 +174,10 @@ std::string differences(const StudyOptions& asked, const StudyOptions& had,
   if (compare.overrides && asked.overrides != had.overrides)
     d.push_back(
         fmt::format("{} (the study's: {})", sets_text(asked.overrides), sets_text(had.overrides)));
+  if (compare.seeds && asked.seeds != had.seeds)
+    d.push_back(fmt::format("--seeds {} (the study's: --seeds {})", asked.seeds, had.seeds));
+  if (compare.vary && asked.vary != had.vary)
+    d.push_back(fmt::format("{} (the study's: {})", vary_text(asked.vary), vary_text(had.vary)));
   std::string s;
   for (const auto& x : d)
     s += (s.empty() ? "" : "; ") + x;
@@ -140,24 +187,25 @@ std::string differences(const StudyOptions& asked, const StudyOptions& had,
 /// The options to continue the folder's study with: with --resume, the
 /// recorded ones (the command line may repeat them, not contradict them);
 /// otherwise the command line's, which must be the study's.
-StudyOptions agreed_options(const PaperStudyOptions& opt, const StudyRecord& record) {
-  const std::string& dir = opt.out_dir;
-  if (opt.resume) {
-    const std::string d = differences(opt.study, record.options, opt.given);
+StudyOptions agreed_options(const StudyRequest& req, const StudyRecord& record) {
+  const std::string& dir = req.out_dir;
+  const std::string& cmd = record.options.command;
+  if (req.resume) {
+    const std::string d = differences(req.study, record.options, req.given);
     if (!d.empty())
       throw InputError(
           fmt::format("{}: options that contradict the study's: {}. Leave them out to continue "
-                      "the study as it was started (demix paper --out {} --resume), or replace "
+                      "the study as it was started (demix {} --out {} --resume), or replace "
                       "it with --overwrite",
-                      dir, d, dir));
+                      dir, d, cmd, dir));
     return record.options;
   }
-  const std::string d = differences(opt.study, record.options, {true, true, true});
+  const std::string d = differences(req.study, record.options, {true, true, true, true, true});
   if (!d.empty())
     throw InputError(fmt::format(
         "{} holds a study started with other options: {}. Continue it as it was started with "
-        "demix paper --out {} --resume, replace it with --overwrite, or choose another --out",
-        dir, d, dir));
+        "demix {} --out {} --resume, replace it with --overwrite, or choose another --out",
+        dir, d, cmd, dir));
   return record.options;
 }
 
@@ -169,7 +217,11 @@ std::string scenario_fingerprint(const std::string& file) {
   return fmt::format("{:016x}", fnv1a64(read_text(file)));
 }
 
-StudyPlan plan_study(const PaperStudyOptions& opt) {
+const char* report_file(const std::string& command) {
+  return command == "sweep" ? "sweep.json" : kReportFile;
+}
+
+StudyPlan plan_study(const StudyRequest& opt) {
   const std::string& dir = opt.out_dir;
   StudyRecord record;
   const Holds holds = inspect(opt, record);
@@ -202,12 +254,13 @@ StudyPlan plan_study(const PaperStudyOptions& opt) {
         "would not match the others; restore it, or replace the study with --overwrite",
         dir, plan.options.scenario));
   std::error_code ec;
-  if (record.status == "complete" && fs::exists(fs::path(dir) / kReportFile, ec))
+  if (record.status == "complete" &&
+      fs::exists(fs::path(dir) / report_file(plan.options.command), ec))
     plan.what = StudyPlan::What::kNothing;
   return plan;
 }
 
-StudyLock::StudyLock(const PaperStudyOptions& opt) {
+StudyLock::StudyLock(const StudyRequest& opt) {
   std::error_code ec;
   if (fs::exists(opt.out_dir, ec) && !fs::is_directory(opt.out_dir, ec))
     throw InputError(fmt::format("{} exists and is not a folder", opt.out_dir));
@@ -221,7 +274,8 @@ StudyLock::StudyLock(const PaperStudyOptions& opt) {
                                ec ? ec.message() : std::strerror(errno)));
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
     ::close(fd_);
-    throw InputError(fmt::format("{}: another demix paper is working in this folder", opt.out_dir));
+    throw InputError(fmt::format("{}: another demix paper or demix sweep is working in this folder",
+                                 opt.out_dir));
   }
 }
 

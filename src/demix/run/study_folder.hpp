@@ -1,18 +1,22 @@
-// What a study folder holds and what `demix paper` does with it (README.md,
-// "Studies"): study.json's record of the earlier sessions, the plan (start,
-// continue, or nothing to do) or a refusal, and the lock that keeps one
-// `demix paper` per folder.
+// What a study folder holds and what `demix paper` or `demix sweep` does with
+// it (README.md, "Studies"): study.json's record of the earlier sessions, the
+// plan (start, continue, or nothing to do) or a refusal, and the lock that
+// keeps one study per folder.
 #pragma once
 
 #include <map>
 #include <string>
 
-#include "demix/run/paper_study.hpp"
+#include "demix/run/sweep.hpp"
 
 namespace demix {
 
 inline constexpr const char* kStudyFile = "study.json";
 inline constexpr const char* kReportFile = "report.html";
+
+/// The file a complete study of `command` ends with: report.html for
+/// `paper`, sweep.json for `sweep`.
+const char* report_file(const std::string& command);
 
 /// The folder name of a study's run, e.g. "mu0.2".
 std::string run_label(double mu);
@@ -31,7 +35,7 @@ struct StudyRecord {
   std::string status;  ///< running (or killed), stopped, failed, complete
   int sessions = 0;
   double wall_seconds = 0.0;
-  std::map<std::string, double> run_wall_seconds;  ///< by run ("mu0.2")
+  std::map<std::string, double> run_wall_seconds;  ///< by run ("mu0.2", "mu0.2/seed1")
 };
 
 struct StudyPlan {
@@ -42,14 +46,14 @@ struct StudyPlan {
 
 /// What to do with opt.out_dir. Throws InputError for a folder or options it
 /// refuses (another study's options, a foreign folder, a changed scenario...).
-StudyPlan plan_study(const PaperStudyOptions& opt);
+StudyPlan plan_study(const StudyRequest& req);
 
-/// One `demix paper` at a time in a folder: an exclusive lock on the folder
+/// One study at a time in a folder: an exclusive lock on the folder
 /// (created if need be), held while this object lives. A folder it created
 /// and nothing was written into (the study was refused) goes again.
 class StudyLock {
  public:
-  explicit StudyLock(const PaperStudyOptions& opt);
+  explicit StudyLock(const StudyRequest& req);
   ~StudyLock();
   StudyLock(const StudyLock&) = delete;
   StudyLock& operator=(const StudyLock&) = delete;
