@@ -2,9 +2,10 @@
 """What `demix paper` does with the folder it is given, checked without running
 a study: a complete study is left alone (exit 0, where the report is, nothing
 touched); a foreign folder, another study's, one without recorded options,
-contradicting options, a changed scenario and a bad --set are refused (exit 2,
-a short message naming the folder, nothing touched); and `make paper` never
-passes --overwrite.
+contradicting options (--seeds among them), a changed scenario, a bad --set
+and a `demix sweep` folder are refused (exit 2, a short message naming the
+folder, nothing touched); an older demix's study.json (no seeds recorded) is
+a one-seed study; and `make paper` never passes --overwrite.
 
 usage: check_paper_folders.py DEMIX WORKDIR SOURCE_DIR
 """
@@ -60,20 +61,58 @@ def fnv1a64(data):
     return f"{h:016x}"
 
 
-def complete_study(folder, scenario, quick, sets, fingerprint=None):
-    """A study folder as `demix paper` leaves it when complete (runs elided)."""
+def complete_study(folder, scenario, quick, sets, fingerprint=None, more=None):
+    """A study folder as `demix paper` leaves it when complete (runs elided);
+    without `more` its options are those an older demix recorded (no command,
+    no seeds)."""
     shutil.rmtree(folder, ignore_errors=True)
     os.makedirs(folder)
     with open(scenario, "rb") as f:
         fp = fingerprint or fnv1a64(f.read())
     study = {"demix_version": "0.1.0", "status": "complete",
              "options": {"scenario": scenario, "scenario_fnv1a64": fp, "quick": quick,
-                         "set": sets},
+                         "set": sets, **(more or {})},
              "sessions": 1, "runs": [], "wall_seconds": 1.0}
     with open(os.path.join(folder, "study.json"), "w") as f:
         json.dump(study, f)
-    with open(os.path.join(folder, "report.html"), "w") as f:
-        f.write("<html></html>\n")
+    name = "sweep.json" if (more or {}).get("command") == "sweep" else "report.html"
+    with open(os.path.join(folder, name), "w") as f:
+        f.write("{}\n")
+
+
+def check_seeds(scenario):
+    """A complete two-seed study: the same options are complete; other
+    --seeds (none is --seeds 1) are refused; a sweep's folder is not a
+    paper's and the other way round."""
+    folder = os.path.join(WORK, "seeds")
+    sets = ["particles.count=300"]
+    complete_study(folder, scenario, True, sets, more={"command": "paper", "seeds": 2, "vary": []})
+    before = tree(folder)
+    for args in (["--scenario", scenario, "--quick", "--set", sets[0], "--seeds", "2"],
+                 ["--resume"], ["--resume", "--seeds", "2"]):
+        r = paper("--out", folder, *args)
+        check(r.returncode == 0 and "the study is complete" in r.stdout,
+              f"complete two-seed study, {args}: exit {r.returncode}: {r.stdout} {r.stderr}")
+        check(tree(folder) == before, f"complete two-seed study, {args}: the folder changed")
+    refused(folder, ["--scenario", scenario, "--quick", "--set", sets[0]],
+            [folder, "--seeds 1 (the study's: --seeds 2)"], "no --seeds on a two-seed study")
+    refused(folder, ["--resume", "--seeds", "3"], [folder, "--seeds 3 (the study's: --seeds 2)"],
+            "--resume --seeds 3 on a two-seed study")
+    before = tree(folder)
+    r = subprocess.run([DEMIX, "sweep", "--out", folder, "--resume"], capture_output=True,
+                       text=True, timeout=120)
+    check(r.returncode == 2 and "demix paper" in r.stderr and tree(folder) == before,
+          f"demix sweep --resume in a paper folder: exit {r.returncode}: {r.stderr}")
+    sweep = os.path.join(WORK, "a-sweep")
+    complete_study(sweep, scenario, False, [], more={
+        "command": "sweep", "seeds": 2,
+        "vary": [{"key": "material.friction", "values": ["0.2", "0.8"]}]})
+    refused(sweep, ["--resume"], [sweep, "demix sweep"], "demix paper in a sweep's folder")
+    r = subprocess.run([DEMIX, "sweep", "--out", sweep, "--resume"], capture_output=True,
+                       text=True, timeout=120)
+    check(r.returncode == 0 and "the study is complete" in r.stdout
+          and os.path.join(sweep, "sweep.json") in r.stdout,
+          f"demix sweep --resume on a complete sweep: exit {r.returncode}: {r.stdout} {r.stderr}")
 
 
 def check_complete(scenario):
@@ -132,6 +171,7 @@ def main():
     refused(older, [], [older, "not recorded", "--resume"], "an older demix's study.json")
 
     check_complete(scenario)
+    check_seeds(scenario)
 
     bad = os.path.join(WORK, "bad-set")
     refused(bad, ["--quick", "--set", "nosuch.key=1"], ["nosuch"], "a bad --set")

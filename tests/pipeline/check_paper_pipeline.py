@@ -1,20 +1,25 @@
 #!/usr/bin/python3
-"""Runs `demix paper --quick` on a reduced case and checks its outputs.
+"""Runs `demix paper --quick --seeds 2` on a reduced case and checks its
+outputs.
 
 Usage: check_paper_pipeline.py DEMIX_BINARY OUTDIR
 
 The reduced case: 300 particles, 0.3 s of settling, 0.6 s of stirring (the
-bar moves 6 mm). It checks that each run folder has every file with every
-documented column, all values finite (NaN only where a size class is empty),
-that summary.json has the documented keys, and that the study wrote every
-figure, report.html and claims.json.
+bar moves 6 mm), two seeds: six runs in OUTDIR/mu<μ>/seed<k>/. It checks that
+each run folder has every file with every documented column, all values
+finite (NaN only where a size class is empty), that summary.json has the
+documented keys and the seed 42 + k, that the two seeds start from different
+packings, and that the study wrote every figure, report.html, claims.json
+(every number as mean, ci95, n = 2; every claim with a verdict) and
+sweep.json.
 
-Then the same study again, killed (SIGKILL to the whole process group) while
-its runs are under way, one run's checkpoint deleted as if it had been killed
-before its first one; continued by `demix paper` with the same options (what
-`make paper` does) and stopped by a SIGINT; then resumed with
-`demix paper --resume` and no options: every run's particles_final.csv and
-timeseries.csv are byte-identical to those of the uninterrupted study, and
+Then the same study with one seed (today's layout, OUTDIR_killed/mu<μ>/),
+killed (SIGKILL to the whole process group) while its runs are under way,
+one run's checkpoint deleted as if it had been killed before its first one;
+continued by `demix paper` with the same options (what `make paper` does) and
+stopped by a SIGINT; then resumed with `demix paper --resume` and no options:
+every run's particles_final.csv and timeseries.csv are byte-identical to
+those of seed 0 of the uninterrupted two-seed study (the same seed, 42), and
 study.json's wall time is the sum of the three sessions'. Typed again on the
 complete study, `demix paper` says so and changes nothing.
 """
@@ -76,6 +81,8 @@ def check_csv(path, header):
 
 
 RUNS = ("mu0.2", "mu0.5", "mu0.8")
+SEEDS = 2
+VERDICTS = ("holds", "contradicted", "not resolved")
 # The reduced case; checkpoints every 0.1 s of simulated time, so that a kill
 # finds them in the preparation and in the production.
 REDUCED = ["--quick", "--quiet",
@@ -187,9 +194,10 @@ def stop_with_sigint(demix, out, restarted):
 
 
 def check_kill_and_resume(demix, reference):
-    """A study killed, continued and stopped, then resumed without options:
-    byte-identical to the uninterrupted one, study.json's wall time the sum of
-    the sessions'; complete, it is left alone."""
+    """A one-seed study killed, continued and stopped, then resumed without
+    options: byte-identical to seed 0 of the uninterrupted two-seed one,
+    study.json's wall time the sum of the sessions'; complete, it is left
+    alone."""
     out = reference + "_killed"
     state, restarted, initial, t1 = kill_while_under_way(demix, out)
     check(restarted is not None, f"kill/resume: no moment found with runs under way ({state})")
@@ -207,7 +215,8 @@ def check_kill_and_resume(demix, reference):
     check(r.returncode == 0, f"demix paper --resume exited with {r.returncode} (state {state})")
     for m in RUNS:
         for f in ("particles_final.csv", "timeseries.csv"):
-            a, b = read_bytes(os.path.join(reference, m, f)), read_bytes(os.path.join(out, m, f))
+            a = read_bytes(os.path.join(reference, m, "seed0", f))
+            b = read_bytes(os.path.join(out, m, f))
             check(a is not None and a == b,
                   f"kill/resume: {m}/{f} differs from the uninterrupted study "
                   f"({state[m]} at the kill{', restarted' if m == restarted else ''})")
@@ -236,31 +245,88 @@ def check_kill_and_resume(demix, reference):
     shutil.rmtree(out, ignore_errors=True)
 
 
+def is_stat(v, n):
+    return (isinstance(v, dict) and set(v) == {"mean", "ci95", "n"} and v["n"] == n
+            and len(v["ci95"]) == 2 and (v["mean"] is None) == (v["ci95"][0] is None))
+
+
+def stats_in(v, n):
+    """Every number of a claims.json `measured` is {mean, ci95, n}."""
+    if isinstance(v, dict) and "mean" in v:
+        return is_stat(v, n) or v["n"] == 0
+    if isinstance(v, dict):
+        return all(stats_in(x, n) for x in v.values())
+    if isinstance(v, list):
+        return all(stats_in(x, n) for x in v)
+    return not isinstance(v, (int, float)) or isinstance(v, bool)
+
+
+def check_claims(out):
+    with open(os.path.join(out, "claims.json")) as f:
+        claims = json.load(f)
+    check(claims["seeds"] == SEEDS and len(claims["runs"]) == 3 * SEEDS,
+          f"claims.json: seeds {claims['seeds']}, {len(claims['runs'])} runs")
+    check(len(claims["claims"]) == 9, "claims.json: not nine claims")
+    for c in claims["claims"]:
+        check(c["verdict"] in VERDICTS, f"{c['id']}: verdict {c['verdict']!r}")
+        check(stats_in(c["measured"], SEEDS), f"{c['id']}: a measured number is not "
+                                                f"{{mean, ci95, n = {SEEDS}}}: {c['measured']}")
+        for t in c["tests"]:
+            check(t["verdict"] in VERDICTS and t["n"] in (0, SEEDS),
+                  f"{c['id']}: test {t}")
+    with open(os.path.join(out, "report.html"), encoding="utf-8") as f:
+        report = f.read()
+    check("not resolved" in report or "holds" in report, "report.html: no verdicts")
+    with open(os.path.join(out, "sweep.json")) as f:
+        sweep = json.load(f)
+    check(len(sweep["runs"]) == 3 * SEEDS and len(sweep["points"]) == 3
+          and all(p["measures"]["P_B"]["n"] == SEEDS for p in sweep["points"]),
+          f"sweep.json: {len(sweep['runs'])} runs, {len(sweep['points'])} points")
+
+
+def check_run(out, mu, k):
+    run = os.path.join(out, mu, f"seed{k}")
+    rows = check_csv(os.path.join(run, "timeseries.csv"), TIMESERIES)
+    check(len(rows) - 1 == 13, f"{run}: {len(rows) - 1} samples, expected 13 (t = 0, 0.05, ..., 0.6)")
+    for name, header in FILES.items():
+        check_csv(os.path.join(run, name), header.split(","))
+    with open(os.path.join(run, "summary.json")) as f:
+        summary = json.load(f)
+    for key in SUMMARY_KEYS:
+        check(key in summary, f"{run}/summary.json: no key {key}")
+    sc = summary["scenario"]
+    check(sc["material"]["friction"] == float(mu[2:]), f"{run}: wrong friction")
+    check(sc["simulation"]["seed"] == 42 + k, f"{run}: seed {sc['simulation']['seed']}, not 42 + {k}")
+    check(os.path.abspath(sc["output"]["dir"]) == os.path.abspath(run),
+          f"{run}/summary.json: output.dir {sc['output']['dir']!r} is not the folder the run wrote")
+
+
 def main():
     demix, out = sys.argv[1], sys.argv[2]
     shutil.rmtree(out, ignore_errors=True)
-    args = [demix, "paper", "--out", out, *REDUCED]
+    args = [demix, "paper", "--out", out, "--seeds", str(SEEDS), *REDUCED]
+    t0 = time.monotonic()
     r = subprocess.run(args)
+    print(f"demix paper --seeds {SEEDS}: {time.monotonic() - t0:.1f} s")
     check(r.returncode == 0, f"demix paper exited with {r.returncode}")
     for mu in RUNS:
-        run = os.path.join(out, mu)
-        rows = check_csv(os.path.join(run, "timeseries.csv"), TIMESERIES)
-        check(len(rows) - 1 == 13, f"{run}: {len(rows) - 1} samples, expected 13 (t = 0, 0.05, ..., 0.6)")
-        for name, header in FILES.items():
-            check_csv(os.path.join(run, name), header.split(","))
-        with open(os.path.join(run, "summary.json")) as f:
-            summary = json.load(f)
-        for k in SUMMARY_KEYS:
-            check(k in summary, f"{run}/summary.json: no key {k}")
-        check(summary["scenario"]["material"]["friction"] == float(mu[2:]), f"{run}: wrong friction")
-        check(os.path.abspath(summary["scenario"]["output"]["dir"]) == os.path.abspath(run),
-              f"{run}/summary.json: output.dir {summary['scenario']['output']['dir']!r} is not the "
-              "folder the run wrote")
+        check(not os.path.exists(os.path.join(out, mu, "summary.json")),
+              f"{mu}: a run beside the seeds' folders")
+        for k in range(SEEDS):
+            check_run(out, mu, k)
+        a, b = (read_bytes(os.path.join(out, mu, f"seed{k}", "particles_initial.csv"))
+                for k in (0, 1))
+        check(a and b and a != b, f"{mu}: the two seeds start from the same packing")
     for fig in FIGURES:
         p = os.path.join(out, "figures", fig)
         check(os.path.isfile(p) and os.path.getsize(p) > 1000, f"figure {fig} missing or empty")
-    for f in ("report.html", "claims.json", "study.json"):
+    for f in ("report.html", "claims.json", "study.json", "sweep.json"):
         check(os.path.isfile(os.path.join(out, f)), f"{f} missing")
+    if not failures:
+        check_claims(out)
+        study = study_json(out)
+        check(study["options"]["seeds"] == SEEDS and len(study["runs"]) == 3 * SEEDS,
+              f"study.json: {study['options']}")
     if not failures:
         check_kill_and_resume(demix, out)
     if failures:

@@ -1,8 +1,11 @@
 #!/usr/bin/python3
 """Checks tools/paper_figures.py on fabricated run folders
 (tools/make_fake_paper_run.py): every figure, report.html and claims.json are
-written; the claims hold on data made to satisfy them, fail where the data are
-made to break them, and a quick run is flagged; the bar is the run's moving
+written; with one seed the claims' means meet the criteria on data made to
+satisfy them and miss them where the data are made to break them (verdict
+"not resolved": no interval from one seed), with three seeds (mu*/seed*/) the
+verdicts are "holds" and "contradicted", and "not resolved" where the seeds
+spread widely; a quick run is flagged; the bar is the run's moving
 body whatever its name (a static body named "bar" is not it) and its
 displacement is read from the time series; a missing input is reported and
 gives exit status 1. Run by CTest; takes ~30 s of CPU."""
@@ -84,16 +87,55 @@ def check_good(tmp):
     data, claims = claims_of(good)
     check(len(claims) == 9, "good: nine claims")
     for cid, c in claims.items():
-        check(c["holds"] is True, f"good: {cid} holds ({c['measured']})")
+        check(c["mean_satisfies"] is True and c["verdict"] == "not resolved"
+              and "n = 1" in c["note"], f"good: {cid} met by one seed, not resolved "
+                                        f"({c['verdict']}, {c['measured']})")
     check(data["quick"] is False and "Shortened run" not in report, "good: not flagged quick")
-    check(abs(claims["C6"]["measured"]["mu=0.5"]["P_B"] - 6.5e-4) < 1e-4,
-          "good: P_B of mu = 0.5 read from summary.json")
-    c8 = claims["C8"]["measured"]["mu=0.5"]
+    pb = claims["C6"]["measured"]["mu=0.5"]["P_B"]
+    check(abs(pb["mean"] - 6.5e-4) < 1e-4 and pb["n"] == 1 and pb["ci95"] == [None, None],
+          f"good: P_B of mu = 0.5 read from summary.json, one seed: {pb}")
+    c8 = {k: v["mean"] if isinstance(v, dict) else [x["mean"] for x in v]
+          for k, v in claims["C8"]["measured"]["mu=0.5"].items()}
     check(c8.get("max_speed_xy_above_bar_m_s") is not None
           and c8["max_speed_xy_above_bar_m_s"] <= c8["max_speed_xy_m_s"]
           and c8["xy_max_above_bar_at_m"][1] > 0.05,
           f"good: C8 gives the largest x-y speed above the bar's top (y > 0.05 m): {c8}")
     return good
+
+
+def verdicts(outdir):
+    return {cid: c["verdict"] for cid, c in claims_of(outdir)[1].items()}
+
+
+def check_seeds(tmp):
+    """Three seeds per mu: the ensemble verdicts."""
+    good = os.path.join(tmp, "good3")
+    make(good, "--seeds", "3")
+    rc, out = figures(good)
+    check(rc == 0, f"good3: exit status 0 (got {rc}): {out}")
+    report = check_outputs(good, "good3")
+    data, claims = claims_of(good)
+    check(data["seeds"] == 3 and len(data["runs"]) == 9, f"good3: {data['seeds']} seeds")
+    for cid, c in claims.items():
+        check(c["verdict"] == "holds", f"good3: {cid} holds over 3 seeds ({c['tests']})")
+        check(all(t["n"] == 3 and None not in t["ci95"] for t in c["tests"]),
+              f"good3: {cid}: every test over n = 3 with an interval")
+    pb = claims["C6"]["measured"]["mu=0.5"]["P_B"]
+    check(pb["n"] == 3 and pb["ci95"][0] < pb["mean"] < pb["ci95"][1], f"good3: P_B {pb}")
+    check("3 seeds per μ" in report, "good3: the report says 3 seeds per μ")
+    bad = os.path.join(tmp, "bad3")
+    make(bad, "--seeds", "3", "--break-claims")
+    figures(bad)
+    v = verdicts(bad)
+    check(all(v[c] == "contradicted" for c in ("C1", "C4", "C6", "C9")) and
+          all(v[c] == "holds" for c in ("C2", "C3", "C5", "C7", "C8")),
+          f"bad3: C1, C4, C6, C9 contradicted, the others hold: {v}")
+    wide = os.path.join(tmp, "wide3")
+    make(wide, "--seeds", "3", "--spread", "1.0")
+    figures(wide)
+    v = verdicts(wide)
+    check(v["C4"] == "not resolved" and v["C6"] == "not resolved",
+          f"wide3: seeds spread by 100 %: C4 and C6 not resolved: {v}")
 
 
 def check_bad(tmp):
@@ -106,9 +148,9 @@ def check_bad(tmp):
     data, claims = claims_of(bad)
     check(data["quick"] is True and "Shortened run" in report, "bad: flagged as quick")
     for cid in ("C1", "C3", "C4", "C6", "C7", "C9"):
-        check(claims[cid]["holds"] is False, f"bad: {cid} fails")
+        check(claims[cid]["mean_satisfies"] is False, f"bad: {cid} fails")
     for cid in ("C2", "C5", "C8"):
-        check(claims[cid]["holds"] is True, f"bad: {cid} still holds")
+        check(claims[cid]["mean_satisfies"] is True, f"bad: {cid} still holds")
     check("not testable" in claims["C3"]["note"], "bad: C3 says why it is not testable")
 
 
@@ -123,7 +165,7 @@ def check_renamed(tmp, good):
     _, claims_r = claims_of(renamed)
     _, claims_g = claims_of(good)
     check(claims_r == claims_g, "renamed: the same claims as with the body named bar")
-    check(claims_r["C7"]["measured"]["mu=0.5"].get("corr_with_bar_displacement") is not None,
+    check(claims_r["C7"]["measured"]["mu=0.5"]["corr_with_bar_displacement"]["mean"] is not None,
           "renamed: C7 correlates Pi with the stirrer's displacement")
 
 
@@ -159,6 +201,7 @@ def main():
         data, _ = claims_of(good)
         check(rc == 0 and data["quick"] is True, "--quick flags the report")
         check_renamed(tmp, good)
+        check_seeds(tmp)
         check_missing(good)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)

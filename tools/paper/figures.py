@@ -236,9 +236,11 @@ def fig4_field(run, plane, letter, outdir, drawn):
 
 # -------------------------------------------------------- Figs. 5 to 9 ----
 
-def seeds_text(ensemble):
-    n = len(ensemble.runs)
-    return "" if n == 1 else f" (mean of {n} seeds, 95 % band)"
+def seeds_title(ax, ensembles):
+    """Says over how many seeds the curves are averaged (none for one)."""
+    n = sorted({len(e.runs) for e in ensembles})
+    if n != [1]:
+        ax.set_title(f"mean over {'/'.join(map(str, n))} seeds, shaded: 95 % band", fontsize=9)
 
 
 def plot_band(ax, t, values, colour, style="-", label=None, lw=0.9):
@@ -260,11 +262,12 @@ def time_series_figure(ensembles, outdir, drawn, name, columns, ylabel,
                 continue
             label = col.replace("_", " ")
             plot_band(ax, t, values, MU_COLOURS[k % len(MU_COLOURS)], style,
-                      f"{label}, μ = {e.mu:g}{seeds_text(e)}")
+                      f"{label}, μ = {e.mu:g}")
             any_drawn = True
     if not any_drawn:
         plt.close(fig)
         return
+    seeds_title(ax, ensembles)
     ax.set_xlabel("t (s)")
     ax.set_ylabel(ylabel)
     ax.legend(fontsize=7, ncol=2)
@@ -281,7 +284,9 @@ def fig8_mixing(ensembles, outdir, drawn):
                             squeeze=False)
     for k, (ax, (e, t, values)) in enumerate(zip(axs[:, 0], with_ts)):
         plot_band(ax, t, values, MU_COLOURS[k % len(MU_COLOURS)], lw=0.8,
-                  label=f"Π(t), μ = {e.mu:g}{seeds_text(e)}")
+                  label=f"Π(t), μ = {e.mu:g}")
+        if k == 0:
+            seeds_title(ax, ensembles)
         ax.set_ylabel("Π (m/s)")
         run = e.first
         displacement = run.stirrer.series() if run.stirrer else None

@@ -190,6 +190,11 @@ std::string differences(const StudyOptions& asked, const StudyOptions& had,
 StudyOptions agreed_options(const StudyRequest& req, const StudyRecord& record) {
   const std::string& dir = req.out_dir;
   const std::string& cmd = record.options.command;
+  if (req.study.command != cmd)
+    throw InputError(fmt::format(
+        "{} holds a study of demix {}, not of demix {}: continue it with demix {} --out {} "
+        "--resume, replace it with --overwrite, or choose another --out",
+        dir, cmd, req.study.command, cmd, dir));
   if (req.resume) {
     const std::string d = differences(req.study, record.options, req.given);
     if (!d.empty())
