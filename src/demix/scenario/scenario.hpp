@@ -440,15 +440,16 @@ struct Scenario {
              .origin = kFromPaper,
              .doc = "particles whose paths are recorded (chosen with `simulation.seed`), at most "
                     "the number of particles"});
-      v.number_or_auto(s.lacey_cell,
-                       {.name = "lacey_cell",
-                        .unit = "m",
-                        .bounds = kPositive,
-                        .used = used,
-                        .origin = kFromDemix,
-                        .doc = "edge of the Lacey index's sample cells, or `\"auto\"`: cubes "
-                               "holding about 16 particles at the bed's mean solid fraction "
-                               "(docs/analysis.md)"});
+      v.number_or_auto(
+          s.lacey_cell,
+          {.name = "lacey_cell",
+           .unit = "m",
+           .bounds = kPositive,
+           .used = used,
+           .origin = kFromDemix,
+           .doc = "edge of the Lacey index's sample cells, or `\"auto\"`: cubes "
+                  "holding about 16 particles of the mean volume at a solid fraction of 0.6 "
+                  "(docs/analysis.md)"});
       v.key(s.lacey_min_particles,
             {.name = "lacey_min_particles",
              .bounds = between(1, 1000000, false, false),
