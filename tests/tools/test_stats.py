@@ -3,17 +3,20 @@
 Student-t quantile against published values, the interval of a mean, the
 band of a time series, the verdict of a test against its interval, a claim's
 verdict from its tests (C5's signed spread among them), the aggregation of
-per-seed measures and the summary of a sweep (tools/paper/sweep.py).
+per-seed measures, the summary of a sweep (tools/paper/sweep.py), the
+claims' first-to-last changes from phase_locked.csv and the largest cell
+speed of each velocity-field convention.
 Run by CTest (tools.stats); takes a second."""
 
 import math
 import os
 import sys
+import tempfile
 import unittest
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
 
-from paper import claims, stats, sweep  # noqa: E402
+from paper import claims, runs, stats, sweep  # noqa: E402
 from paper.stats import CONTRADICTED, HOLDS, NOT_RESOLVED, Criterion  # noqa: E402
 
 # t(0.975, df), Student's table (e.g. NIST/SEMATECH e-Handbook, 1.3.6.7.2), to
@@ -243,6 +246,67 @@ class Sweep(unittest.TestCase):
         self.assertEqual(st["n"], 2)
         self.assertAlmostEqual(st["mean"], 2.05)
         self.assertAlmostEqual(st["ci95"][1] - st["mean"], stats.t_quantile(0.975, 1) * 0.05)
+
+
+class FakeRun:
+    """The files of a run folder that the claims below read."""
+
+    def __init__(self, folder):
+        self.folder, self.problems, self.name = folder, [], "fake"
+        self._cache = {}
+
+    path = runs.Run.path
+    csv = runs.Run.csv
+    phase_locked = runs.Run.phase_locked
+    plane_field = runs.Run.plane_field
+
+
+def write(path, text):
+    with open(path, "w", encoding="utf-8") as f:
+        f.write(text)
+
+
+class PhaseLockedDelta(unittest.TestCase):
+    def test_first_to_last_row(self):
+        with tempfile.TemporaryDirectory() as d:
+            run = FakeRun(d)
+            self.assertIsNone(claims.phase_delta(run))  # no file: the period means
+            write(os.path.join(d, "phase_locked.csv"),
+                  "period,t,y_small,y_large,Y_small,Y_large\n"
+                  "0,0,0.05,0.07,0.40,0.56\n1,20,0.049,0.072,0.39,0.58\n"
+                  "2,40,0.045,0.075,0.36,0.60\n")
+            run = FakeRun(d)
+            delta = claims.phase_delta(run)
+            self.assertAlmostEqual(delta["dy_small"], 0.045 - 0.05, places=15)
+            self.assertAlmostEqual(delta["dy_large"], 0.075 - 0.07, places=15)
+            self.assertAlmostEqual(delta["dY_large"], 0.60 - 0.56, places=15)
+            self.assertEqual((delta["t_first_s"], delta["t_last_s"]), (0.0, 40.0))
+            self.assertEqual(delta["basis"], "phase_locked")
+
+    def test_one_row_or_missing_columns_fall_back(self):
+        with tempfile.TemporaryDirectory() as d:
+            write(os.path.join(d, "phase_locked.csv"),
+                  "period,t,y_small,y_large,Y_small,Y_large\n0,0,0.05,0.07,0.4,0.56\n")
+            self.assertIsNone(claims.phase_delta(FakeRun(d)))
+            write(os.path.join(d, "phase_locked.csv"), "period,t,y_small\n0,0,1\n1,20,2\n")
+            self.assertIsNone(claims.phase_delta(FakeRun(d)))
+
+
+class FieldConventions(unittest.TestCase):
+    def test_largest_speed_of_each_convention(self):
+        # Two reliable cells: a swept one (occupied half the time, moving with
+        # the bar at 0.01 m/s) and a quiet one (always occupied, 1e-3 m/s).
+        with tempfile.TemporaryDirectory() as d:
+            write(os.path.join(d, "velocity_field_xy.csv"),
+                  "x,y,vx,vy,count,vx_cg,vy_cg,vx_t,vy_t,occupancy\n"
+                  "0.005,0.005,0.01,0,100,0.009,0,0.005,0,0.5\n"
+                  "0.015,0.005,0.001,0,200,0.001,0,0.001,0,1\n")
+            run = FakeRun(d)
+            self.assertAlmostEqual(claims.max_cell_speed(run, "xy")[0], 0.01)
+            self.assertAlmostEqual(claims.max_cell_speed(run, "xy", convention="_cg")[0], 0.009)
+            self.assertAlmostEqual(claims.max_cell_speed(run, "xy", convention="_t")[0], 0.005)
+            write(os.path.join(d, "velocity_field_xz.csv"), "x,z,vx,vz,count\n0.005,0.005,1,0,1\n")
+            self.assertIsNone(claims.max_cell_speed(FakeRun(d), "xz", convention="_t"))
 
 
 if __name__ == "__main__":

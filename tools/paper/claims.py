@@ -27,8 +27,11 @@ CELL_COUNT_FRACTION = 0.1      # cells with fewer particle-samples than this x m
 
 UNTESTABLE_SPECTRUM = (f"not testable: needs at least {MIN_PERIODS_FOR_SPECTRUM} bar periods "
                        "of data (and a triangle bar motion)")
-WINDOW_TEXT = ("Δ = mean over the last bar period − mean over the first (a quarter of the "
+WINDOW_TEXT = ("Δ = the value in the last row of phase_locked.csv − that in its first (the "
+               "bar at the same phase, one row per period); for a run without two such rows, "
+               "the mean over the last bar period − the mean over the first (a quarter of the "
                "run if it is shorter than two periods)")
+PHASE_COLUMNS = ("t", "y_small", "y_large", "Y_small", "Y_large")
 FEWER_THAN_TWO = "not testable: fewer than two runs"
 
 
@@ -43,6 +46,17 @@ def window_delta(t, y, period):
     first = y[t <= t[0] + w]
     last = y[t >= t[-1] - w]
     return float(np.mean(last) - np.mean(first)), float(w)
+
+
+def phase_delta(run):
+    """Δ of y_small, y_large, Y_small, Y_large between the first and the last
+    row of the run's phase_locked.csv, or None without two rows holding them."""
+    pl = run.phase_locked
+    if pl is None or any(c not in pl for c in PHASE_COLUMNS) or len(pl["t"]) < 2:
+        return None
+    d = {f"d{c}": float(pl[c][-1] - pl[c][0]) for c in PHASE_COLUMNS[1:]}
+    d.update(basis="phase_locked", t_first_s=float(pl["t"][0]), t_last_s=float(pl["t"][-1]))
+    return d
 
 
 def harmonic_ratio(power, centre, half_band):
@@ -102,10 +116,11 @@ def reliable_cells(count):
     return count >= max(1.0, CELL_COUNT_FRACTION * float(np.median(nonzero)))
 
 
-def max_cell_speed(run, plane, b_above=None):
+def max_cell_speed(run, plane, b_above=None, convention=""):
     """(max speed over reliable cells, a, b of that cell) or None; with
-    b_above, only over the cells whose centre's b coordinate exceeds it."""
-    data = run.plane_field(plane)
+    b_above, only over the cells whose centre's b coordinate exceeds it;
+    convention as Run.plane_field's."""
+    data = run.plane_field(plane, convention)
     if data is None:
         return None
     a, b, va, vb, count, _ = data
@@ -162,22 +177,34 @@ class Study:
                              else "some runs lack timeseries.csv columns")
         self.delta = {}
         for r in self.with_ts:
+            locked = phase_delta(r)
+            if locked is not None:
+                self.delta[r] = locked
+                continue
             t, period = r.ts["t"], r.stirrer_period()
             ds, w = window_delta(t, r.ts["y_small"], period)
             dl, _ = window_delta(t, r.ts["y_large"], period)
             dys, _ = window_delta(t, r.ts["Y_small"], period)
             dyl, _ = window_delta(t, r.ts["Y_large"], period)
             self.delta[r] = dict(dy_small=ds, dy_large=dl, dY_small=dys, dY_large=dyl,
-                                 window_s=w)
+                                 basis="period_means", window_s=w)
 
 
 # --------------------------------------------------------------- claims ----
 
+def delta_entry(d, cls):
+    """A run's Δ of one class for `measured`, with what it was taken from."""
+    e = {f"dy_{cls}_m": d[f"dy_{cls}"], f"dY_{cls}": d[f"dY_{cls}"], "basis": d["basis"]}
+    for k in ("window_s", "t_first_s", "t_last_s"):
+        if k in d:
+            e[k] = d[k]
+    return e
+
+
 def c1_small_sink(s):
     return claim("C1", "Small particles sink over the run (⟨y_small⟩ falls)",
                  f"Δ⟨y_small⟩ < 0 for every μ; {WINDOW_TEXT}",
-                 {s.key[r]: {"dy_small_m": d["dy_small"], "dY_small": d["dY_small"],
-                             "window_s": d["window_s"]} for r, d in s.delta.items()},
+                 {s.key[r]: delta_entry(d, "small") for r, d in s.delta.items()},
                  [(f"Δ⟨y_small⟩ (m), {s.key[r]}", s.delta.get(r, {}).get("dy_small"),
                    Criterion.below(0.0)) for r in s.runs], s.missing_note)
 
@@ -185,8 +212,7 @@ def c1_small_sink(s):
 def c2_large_rise(s):
     return claim("C2", "Large particles rise over the run (⟨y_large⟩ grows)",
                  f"Δ⟨y_large⟩ > 0 for every μ; {WINDOW_TEXT}",
-                 {s.key[r]: {"dy_large_m": d["dy_large"], "dY_large": d["dY_large"]}
-                  for r, d in s.delta.items()},
+                 {s.key[r]: delta_entry(d, "large") for r, d in s.delta.items()},
                  [(f"Δ⟨y_large⟩ (m), {s.key[r]}", s.delta.get(r, {}).get("dy_large"),
                    Criterion.above(0.0)) for r in s.runs], s.missing_note)
 
@@ -322,6 +348,14 @@ def cell_speeds(run):
     xy, xz = max_cell_speed(run, "xy"), max_cell_speed(run, "xz")
     entry = {"max_speed_xy_m_s": xy[0] if xy else None,
              "max_speed_xz_m_s": xz[0] if xz else None}
+    # The other two conventions of the fields (docs/analysis.md, "Velocity
+    # fields"), for the comparison with the paper's values; not judged.
+    for name, convention in (("coarse_grained", "_cg"), ("time_mean", "_t")):
+        for plane in ("xy", "xz"):
+            m = max_cell_speed(run, plane, convention=convention)
+            if m:
+                entry[f"max_speed_{plane}_{name}_m_s"] = m[0]
+                entry[f"{plane}_{name}_max_at_m"] = [m[1], m[2]]
     bar = run.stirrer
     edge = bar.leading_top_edge() if bar else None
     if xy and edge is not None:
@@ -360,7 +394,10 @@ def c8_xy_speeds(s, speeds):
                    Criterion.below(EDGE_DISTANCE_MAX))],
                  "the cells below the bar's top are swept by it: particles are there only part "
                  "of the time and then move with the bar; max_speed_xy_above_bar_m_s (cells "
-                 "above the bar's top) is given for comparison, not judged")
+                 "above the bar's top) is given for comparison, not judged. The criterion "
+                 "judges the conditional mean (MODEL.md's); max_speed_xy_coarse_grained_m_s "
+                 "(Σ m v / Σ m over all samples, MercuryCG's) and max_speed_xy_time_mean_m_s "
+                 "(empty samples at rest) give the other conventions, not judged")
 
 
 def c9_xz_speeds(s, speeds):
@@ -371,7 +408,10 @@ def c9_xz_speeds(s, speeds):
                  f"for the μ = {fr.mu:g} run: the largest x-z cell speed ({CELL_RULE}) lies in "
                  f"[{XZ_SPEED_RANGE[0]:g}, {XZ_SPEED_RANGE[1]:g}] m/s and below the x-y maximum"
                  if fr else "no runs",
-                 {k: {"max_speed_xz_m_s": v.get("max_speed_xz_m_s")} for k, v in speeds.items()},
+                 {k: {m: v.get(m) for m in ("max_speed_xz_m_s",
+                                            "max_speed_xz_coarse_grained_m_s",
+                                            "max_speed_xz_time_mean_m_s") if m in v}
+                  for k, v in speeds.items()},
                  [("largest x-z cell speed (m/s)", vxz, Criterion.within(*XZ_SPEED_RANGE)),
                   ("largest x-y minus largest x-z cell speed (m/s)",
                    vxy - vxz if vxy is not None and vxz is not None else None,

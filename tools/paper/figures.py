@@ -205,8 +205,15 @@ def quiver_field(fig, ax, a, b, va, vb, speed, cell):
     return vmax
 
 
-def fig4_field(run, plane, letter, outdir, drawn):
-    data = run.plane_field(plane)
+# The velocity fields' conventions beside the conditional mean (the paper's
+# Fig. 4 as MODEL.md reads it): column suffix, file suffix, title.
+FIELD_CONVENTIONS = (("_cg", "_coarse_grained", "coarse-grained Σmv/Σm"),
+                     ("_t", "_time_mean", "time mean, empty cells at rest"))
+
+
+def fig4_field(run, plane, letter, outdir, drawn, convention=("", "", "")):
+    column, suffix, what = convention
+    data = run.plane_field(plane, column)
     if data is None:
         return
     a, b, va, vb, count, cell = data
@@ -230,8 +237,8 @@ def fig4_field(run, plane, letter, outdir, drawn):
     ax.set_xlabel(f"{names[axes[0]]} (m)")
     ax.set_ylabel(f"{names[axes[1]]} (m)")
     ax.set_title(f"({letter}) {names[axes[0]]}-{names[axes[1]]} plane, μ = {run.mu:g}, "
-                 f"max {vmax:.2g} m/s", fontsize=9, loc="left")
-    save(fig, outdir, f"fig4{letter}_velocity_{plane}.png", drawn)
+                 f"max {vmax:.2g} m/s{', ' + what if what else ''}", fontsize=9, loc="left")
+    save(fig, outdir, f"fig4{letter}_velocity_{plane}{suffix}.png", drawn)
 
 
 # -------------------------------------------------------- Figs. 5 to 9 ----
@@ -348,6 +355,8 @@ def draw_all(ensembles, outdir):
     fig3_histogram(fr, outdir, drawn)
     for plane, letter in (("xy", "a"), ("xz", "b"), ("yz", "c")):
         fig4_field(fr, plane, letter, outdir, drawn)
+        for convention in FIELD_CONVENTIONS:  # absent from the runs of an older demix
+            fig4_field(fr, plane, letter, outdir, drawn, convention)
     time_series_figure(ensembles, outdir, drawn, "fig5_mean_height.png",
                        ("y_small", "y_large", "y_all"), "mean height ⟨y⟩ (m)")
     time_series_figure(ensembles, outdir, drawn, "fig6_bed_height.png", ("H_PB",),

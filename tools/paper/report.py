@@ -39,6 +39,14 @@ FIGURES = [
     ("fig4a_velocity_xy.png", "fig4", "(a) x-y plane."),
     ("fig4b_velocity_xz.png", "fig4", "(b) x-z plane."),
     ("fig4c_velocity_yz.png", "fig4", "(c) y-z plane."),
+    ("fig4a_velocity_xy_coarse_grained.png", "fig4",
+     "(a) x-y plane, coarse-grained: Σ m v / Σ m over all samples (MercuryCG's convention)."),
+    ("fig4a_velocity_xy_time_mean.png", "fig4",
+     "(a) x-y plane, time mean: an empty cell counts as at rest."),
+    ("fig4b_velocity_xz_coarse_grained.png", "fig4", "(b) x-z plane, coarse-grained."),
+    ("fig4b_velocity_xz_time_mean.png", "fig4", "(b) x-z plane, time mean."),
+    ("fig4c_velocity_yz_coarse_grained.png", "fig4", "(c) y-z plane, coarse-grained."),
+    ("fig4c_velocity_yz_time_mean.png", "fig4", "(c) y-z plane, time mean."),
     ("fig5_mean_height.png", "fig5", "Solid: small, dashed: large, dotted: all particles."),
     ("fig6_bed_height.png", "fig6", ""),
     ("fig7_normalised_height.png", "fig7", "Solid: small, dashed: large, dotted: all."),
@@ -46,12 +54,18 @@ FIGURES = [
     ("fig9_PB_vs_mu.png", "fig9", ""),
 ]
 
+# Drawn only from runs whose velocity fields have these conventions' columns.
+OPTIONAL_FIGURES = {name for name, _, _ in FIGURES if name.endswith(("_coarse_grained.png",
+                                                                      "_time_mean.png"))}
+
 OUR_NOTES = {
     "fig2": "Ours: spheres projected onto the x-y plane as circles of true radius, drawn from "
             "far (small z) to near, coloured by radius; the box outline and the bar (grey, at "
             "its position at that time).",
     "fig4": "Ours: arrows are the mean in-plane velocity of each 0.01 m cell over all samples "
-            "and the transverse direction, coloured by speed; empty cells are not drawn.",
+            "and the transverse direction, coloured by speed; empty cells are not drawn. "
+            "Without a convention named: the conditional mean, over the samples in which the "
+            "cell held particles (docs/analysis.md, \"Velocity fields\").",
 }
 # Figs. 5-9 with several seeds.
 ENSEMBLE_FIGURES = ("fig5", "fig6", "fig7", "fig8", "fig9")
@@ -182,6 +196,8 @@ def figure_list(drawn):
     e = html.escape
     out = ["<h2>Figures</h2>"]
     for name, cap, ours in FIGURES:
+        if name not in drawn and name in OPTIONAL_FIGURES:
+            continue  # the runs of an older demix have no such columns
         if name not in drawn:
             out.append(f"<p><i>{e(name)}: not drawn (inputs missing).</i></p>")
             continue

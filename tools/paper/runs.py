@@ -163,6 +163,15 @@ class Run:
     def ts(self):
         return self.csv("timeseries.csv")
 
+    @property
+    def phase_locked(self):
+        """phase_locked.csv (one row per period of the bodies' motion), or
+        None: a run without one (no periodic body, an older demix) is no
+        problem; an unreadable one is recorded."""
+        if not os.path.exists(self.path("phase_locked.csv")):
+            return None
+        return self.csv("phase_locked.csv")
+
     def end_time(self):
         """The last sample time, or NaN without a time series."""
         ts = self.ts
@@ -185,17 +194,22 @@ class Run:
     def stirrer_period(self):
         return self.stirrer.period() if self.stirrer else None
 
-    def plane_field(self, plane):
+    def plane_field(self, plane, convention=""):
         """(a, b, va, vb, count, cell) of velocity_field_<plane>.csv as flat
-        arrays, or None."""
+        arrays, or None; convention "" the conditional mean (va, vb), "_cg"
+        the coarse-grained field, "_t" the time mean (None if the file has no
+        such columns: a run of an older demix)."""
         f = self.csv(f"velocity_field_{plane}.csv")
         if f is None:
             return None
         cols = list(f.keys())
+        va, vb = f"v{plane[0]}{convention}", f"v{plane[1]}{convention}"
+        if va not in f or vb not in f:
+            return None
         a, b = f[cols[0]], f[cols[1]]
         ua = np.unique(a)
         cell = float(np.min(np.diff(ua))) if len(ua) > 1 else 0.01
-        return a, b, f[cols[2]], f[cols[3]], f["count"], cell
+        return a, b, f[va], f[vb], f["count"], cell
 
 
 class Ensemble:
