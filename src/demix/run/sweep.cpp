@@ -23,6 +23,7 @@
 #include "demix/io/progress.hpp"
 #include "demix/run/stop_signal.hpp"
 #include "demix/run/study_folder.hpp"
+#include "demix/scenario/setup.hpp"
 #include "demix/scenario/toml_reader.hpp"
 
 namespace demix {
@@ -158,11 +159,15 @@ Schedule schedule_runs(std::size_t runs, int cores, int jobs, int threads) {
 namespace {
 
 /// The scenario of a run; an error in a value of the grid names its --vary
-/// (the reader names it as a --set).
+/// (the reader names it as a --set). With `prepared`, also everything `demix
+/// run` checks before its first step (setup.hpp, prepare()), so that a value
+/// the run would refuse is refused before the study starts.
 Scenario read_point(const std::string& scenario, const std::vector<std::string>& sets,
-                    const GridPoint& point) {
+                    const GridPoint& point, bool prepared) {
   try {
-    return read_scenario_file(scenario, sets);
+    Scenario sc = read_scenario_file(scenario, sets);
+    if (prepared) (void)prepare(sc);
+    return sc;
   } catch (const InputError& e) {
     std::string what = e.what();
     for (const auto& [key, value] : point.values) {
@@ -170,7 +175,7 @@ Scenario read_point(const std::string& scenario, const std::vector<std::string>&
       if (const auto at = what.find(set); at != std::string::npos)
         what.replace(at, set.size(), fmt::format("--vary {} (value {})", key, value));
     }
-    throw InputError(what);
+    throw InputError(what, e.excerpt());
   }
 }
 
@@ -201,7 +206,9 @@ std::vector<StudyRun> plan_runs(const StudyOptions& o, const StudyDesign& design
       r.sets.insert(r.sets.end(), design.extra_sets.begin(), design.extra_sets.end());
       r.sets.insert(r.sets.end(), o.overrides.begin(), o.overrides.end());
       // Reading it checks every value (unknown keys, types, ranges): exit 2.
-      const std::uint64_t base = read_point(o.scenario, r.sets, point).simulation.seed;
+      // The first seed's run is also prepared (particles placed, the time step
+      // and the law derived): the checks that depend on the grid's values.
+      const std::uint64_t base = read_point(o.scenario, r.sets, point, k == 0).simulation.seed;
       r.seed = base + std::uint64_t(k);
       r.name = point.label;
       if (o.seeds > 1) {
