@@ -8,7 +8,8 @@ The reduced case: 300 particles, 0.3 s of settling, 0.6 s of stirring (the
 bar moves 6 mm), two seeds: six runs in OUTDIR/mu<μ>/seed<k>/. It checks that
 each run folder has every file with every documented column, all values
 finite (NaN only where a size class is empty), that summary.json has the
-documented keys and the seed 42 + k, that the two seeds start from different
+documented keys and the seed 42 + k, that phase_locked.csv's one row (t = 0)
+is the time series' first, that the two seeds start from different
 packings, and that the study wrote every figure, report.html, claims.json
 (every number as mean, ci95, n = 2; every claim with a verdict) and
 sweep.json.
@@ -34,22 +35,26 @@ import subprocess
 import sys
 import time
 
+MEASURES = ("Pi_x,Pi_y,Pi_z,Pi,y_small,y_large,y_all,H_PB,Y_small,Y_large,Y_all,"
+            "M_lacey,S_y,S_com,Z_pp,Z_pw,phi_bed")
 TIMESERIES = ("t,kinetic_energy,rotational_energy,contacts,max_relative_overlap,bar_displacement,"
-              "Pi_x,Pi_y,Pi_z,Pi,y_small,y_large,y_all,H_PB,Y_small,Y_large,Y_all").split(",")
+              + MEASURES).split(",")
+PHASE_LOCKED = ("period,t,kinetic_energy,rotational_energy,contacts,bar_displacement,"
+                + MEASURES).split(",")
 FILES = {
     "particles_initial.csv": "id,radius,x,y,z,vx,vy,vz,wx,wy,wz",
     "particles_final.csv": "id,radius,x,y,z,vx,vy,vz,wx,wy,wz",
     "particles_t0.5.csv": "id,radius,x,y,z,vx,vy,vz,wx,wy,wz",
-    "velocity_field_xy.csv": "x,y,vx,vy,count",
-    "velocity_field_xz.csv": "x,z,vx,vz,count",
-    "velocity_field_yz.csv": "y,z,vy,vz,count",
+    "velocity_field_xy.csv": "x,y,vx,vy,count,vx_cg,vy_cg,vx_t,vy_t,occupancy",
+    "velocity_field_xz.csv": "x,z,vx,vz,count,vx_cg,vz_cg,vx_t,vz_t,occupancy",
+    "velocity_field_yz.csv": "y,z,vy,vz,count,vy_cg,vz_cg,vy_t,vz_t,occupancy",
     "trajectories.csv": "t,id,x,y,z",
     "radius_histogram.csv": "r_lo,r_hi,count",
 }
 SUMMARY_KEYS = ["scenario", "contact_time", "dt", "steps", "k_n", "k_t", "gamma_n", "gamma_t",
                 "wall_seconds", "particle_steps_per_second", "max_relative_overlap",
                 "mean_relative_overlap", "final_kinetic_energy", "preparation",
-                "P_B", "P_B_x", "P_B_y", "P_B_z"]
+                "P_B", "P_B_x", "P_B_y", "P_B_z", "analysis", "phase_locked"]
 FIGURES = ["fig2a_initial.png", "fig2b_trajectories.png", "fig2c_t190.png", "fig2d_final.png",
            "fig3_histogram.png", "fig4a_velocity_xy.png", "fig4b_velocity_xz.png",
            "fig4c_velocity_yz.png", "fig5_mean_height.png", "fig6_bed_height.png",
@@ -290,6 +295,15 @@ def check_run(out, mu, k):
     check(len(rows) - 1 == 13, f"{run}: {len(rows) - 1} samples, expected 13 (t = 0, 0.05, ..., 0.6)")
     for name, header in FILES.items():
         check_csv(os.path.join(run, name), header.split(","))
+    # The bar's period (20 s) is longer than the run: one phase-locked row, at
+    # t = 0, the state of the time series' first row.
+    locked = check_csv(os.path.join(run, "phase_locked.csv"), PHASE_LOCKED)
+    check(len(locked) == 2, f"{run}/phase_locked.csv: {len(locked) - 1} rows, expected 1")
+    if len(locked) == 2 and len(rows) > 1:
+        first = dict(zip(TIMESERIES, rows[1]))
+        differ = [c for c, v in zip(PHASE_LOCKED[1:], locked[1][1:]) if first.get(c) != v]
+        check(not differ, f"{run}: phase_locked.csv's t = 0 row differs from timeseries.csv's "
+              f"in {differ}")
     with open(os.path.join(run, "summary.json")) as f:
         summary = json.load(f)
     for key in SUMMARY_KEYS:

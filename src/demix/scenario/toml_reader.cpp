@@ -210,8 +210,9 @@ class Reader {
     if (!n) return;
     if (n->is_string()) {
       if (n->value<std::string>().value() != "auto")
-        fail(k.name,
-             fmt::format("must be \"auto\" or a number{}{}", k.unit.empty() ? "" : " in ", k.unit));
+        fail(k.name, fmt::format("must be \"auto\" or {}", k.unit == "s" ? "a time step in seconds"
+                                                           : k.unit == "m" ? "a length in m"
+                                                                           : "a number"));
       f.reset();
       return;
     }
