@@ -78,11 +78,16 @@ def write_field(path, names, n_a, n_b, va_vb_count):
         for j in range(n_b):
             a, b = (i + 0.5) * 0.01, (j + 0.5) * 0.01
             va, vb, c = va_vb_count(a, b)
-            rows.append((a, b, va if c else 0.0, vb if c else 0.0, c))
+            va, vb = (va, vb) if c else (0.0, 0.0)
+            # Every cell with particles holds them at every sample: the
+            # coarse-grained field and the time mean are the conditional mean.
+            rows.append((a, b, va, vb, c, va, vb, va, vb, 1.0 if c else 0.0))
     rows = np.array(rows)
-    write_table(path, f"{names[0]},{names[1]},v{names[0]},v{names[1]},count",
-                [rows[:, k] for k in range(4)] + [rows[:, 4].astype(int)],
-                fmt=["%.10g"] * 4 + ["%d"])
+    x, y = names
+    write_table(path, f"{x},{y},v{x},v{y},count,v{x}_cg,v{y}_cg,v{x}_t,v{y}_t,occupancy",
+                [rows[:, k] for k in range(4)] + [rows[:, 4].astype(int)]
+                + [rows[:, k] for k in range(5, 10)],
+                fmt=["%.10g"] * 4 + ["%d"] + ["%.10g"] * 5)
 
 
 def write_timeseries(folder, t, s, broken, rng, body):

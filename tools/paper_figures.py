@@ -28,7 +28,7 @@ import sys
 
 from paper.claims import evaluate_claims
 from paper.figures import draw_all
-from paper.report import FIGURES, write_json, write_report
+from paper.report import FIGURES, OPTIONAL_FIGURES, write_json, write_report
 from paper.runs import load_ensembles, realisations
 from paper.stats import INTERVAL_TEXT
 from paper.sweep import write_sweep
@@ -60,7 +60,8 @@ def main(argv=None):
     if os.path.exists(os.path.join(outdir, "study.json")):
         write_sweep(outdir, problems)
     problems = sorted(set(problems))
-    missing = [name for name, _, _ in FIGURES if name not in drawn]
+    # The fields' other conventions are optional: runs of an older demix lack them.
+    missing = [name for name, _, _ in FIGURES if name not in drawn and name not in OPTIONAL_FIGURES]
     write_json(os.path.join(outdir, "claims.json"),
                {"quick": quick, "seeds": max(seeds), "interval": INTERVAL_TEXT,
                 "runs": [{"mu": r.mu, "folder": r.name, "seed": r.seed} for r in runs],
