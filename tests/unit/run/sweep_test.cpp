@@ -133,6 +133,10 @@ TEST(PlanRuns, RefusesBadGridsBeforeAnything) {
   refused({{"simulation.seed", {"1", "2"}}}, "--seeds");
   o.seeds = 0;
   refused({{"material.friction", {"0.2"}}}, "--seeds 0");
+  // A value the reader takes but `demix run` refuses at its start (prepare):
+  // a time step too large for the damping, at the grid's second point only.
+  o.seeds = 1;
+  refused({{"simulation.dt", {"1e-6", "0.01"}}}, "simulation.dt: 0.01 s is too large");
 }
 
 }  // namespace
