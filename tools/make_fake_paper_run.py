@@ -3,6 +3,7 @@
 layout the demix engine writes, for testing tools/paper_figures.py.
 
     /usr/bin/python3 tools/make_fake_paper_run.py OUTDIR [--quick] [--break-claims] [--body NAME]
+                                                  [--seeds K] [--spread X]
 
 The data are synthetic, shaped so that every claim of the paper holds: small
 particles sink and large ones rise, faster for higher mu, with a jag at the
@@ -13,7 +14,10 @@ grows) and C9 (x-z speeds) false. --quick makes 40 s runs marked "quick", too
 short for the spectral tests (C3, C7). --body NAME names the moving body
 NAME (default "bar"), its time series column NAME_displacement, and puts before
 it a static body named "bar" (a plate high on the right wall) that the tools
-must not take for the stirring bar.
+must not take for the stirring bar. --seeds K (K > 1) writes K realisations
+per mu into mu<mu>/seed<k>/, each with its own noise and its segregation and
+mixing strength scaled by 1 + X z (z standard normal, one per realisation;
+--spread X, default 0.02).
 """
 
 import argparse
@@ -74,11 +78,16 @@ def write_field(path, names, n_a, n_b, va_vb_count):
         for j in range(n_b):
             a, b = (i + 0.5) * 0.01, (j + 0.5) * 0.01
             va, vb, c = va_vb_count(a, b)
-            rows.append((a, b, va if c else 0.0, vb if c else 0.0, c))
+            va, vb = (va, vb) if c else (0.0, 0.0)
+            # Every cell with particles holds them at every sample: the
+            # coarse-grained field and the time mean are the conditional mean.
+            rows.append((a, b, va, vb, c, va, vb, va, vb, 1.0 if c else 0.0))
     rows = np.array(rows)
-    write_table(path, f"{names[0]},{names[1]},v{names[0]},v{names[1]},count",
-                [rows[:, k] for k in range(4)] + [rows[:, 4].astype(int)],
-                fmt=["%.10g"] * 4 + ["%d"])
+    x, y = names
+    write_table(path, f"{x},{y},v{x},v{y},count,v{x}_cg,v{y}_cg,v{x}_t,v{y}_t,occupancy",
+                [rows[:, k] for k in range(4)] + [rows[:, 4].astype(int)]
+                + [rows[:, k] for k in range(5, 10)],
+                fmt=["%.10g"] * 4 + ["%d"] + ["%.10g"] * 5)
 
 
 def write_timeseries(folder, t, s, broken, rng, body):
@@ -199,12 +208,13 @@ def write_summary(folder, mu, quick, duration, pb, body):
         json.dump(summary, f, indent=2)
 
 
-def make_run(folder, mu, quick, broken, seed, body="bar"):
+def make_run(folder, mu, quick, broken, seed, body="bar", spread=0.0):
     os.makedirs(folder, exist_ok=True)
     rng = np.random.default_rng(seed)
     duration = 40.0 if quick else 200.0
     t = np.round(np.arange(0.0, duration + SAMPLE / 2, SAMPLE), 10)
     s = (1.3 - mu) if broken else (0.3 + mu)  # segregation and mixing strength
+    s *= 1.0 + spread * rng.normal()
     pis = write_timeseries(folder, t, s, broken, rng, body)
     pb = [float(np.sqrt(np.trapz(p ** 2, t) / duration)) for p in pis]
     rad = write_packings(folder, s, quick, rng)
@@ -220,10 +230,18 @@ def main():
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--break-claims", action="store_true")
     ap.add_argument("--body", default="bar", help="name of the moving body")
+    ap.add_argument("--seeds", type=int, default=1, help="realisations per mu")
+    ap.add_argument("--spread", type=float, default=0.02,
+                    help="relative spread of the strength between realisations")
     args = ap.parse_args()
     for k, mu in enumerate((0.2, 0.5, 0.8)):
-        make_run(os.path.join(args.outdir, f"mu{mu:g}"), mu, args.quick, args.break_claims, 10 + k,
-                 args.body)
+        if args.seeds == 1:
+            make_run(os.path.join(args.outdir, f"mu{mu:g}"), mu, args.quick, args.break_claims,
+                     10 + k, args.body)
+            continue
+        for j in range(args.seeds):
+            make_run(os.path.join(args.outdir, f"mu{mu:g}", f"seed{j}"), mu, args.quick,
+                     args.break_claims, 100 * j + 10 + k, args.body, args.spread)
 
 
 if __name__ == "__main__":

@@ -400,6 +400,10 @@ struct Scenario {
     double field_cell = 0.01;        ///< m
     int histogram_bins = 10;
     int trajectories = 3;
+    /// Edge of the Lacey index's sample cells, m; empty = "auto" (about 16
+    /// particles per cell: docs/analysis.md, "Lacey index").
+    std::optional<double> lacey_cell;
+    int lacey_min_particles = 8;  ///< cells with fewer particles are not counted
     bool enabled = true;
 
     template <class V, class S>
@@ -436,6 +440,22 @@ struct Scenario {
              .origin = kFromPaper,
              .doc = "particles whose paths are recorded (chosen with `simulation.seed`), at most "
                     "the number of particles"});
+      v.number_or_auto(
+          s.lacey_cell,
+          {.name = "lacey_cell",
+           .unit = "m",
+           .bounds = kPositive,
+           .used = used,
+           .origin = kFromDemix,
+           .doc = "edge of the Lacey index's sample cells, or `\"auto\"`: cubes "
+                  "holding about 16 particles of the mean volume at a solid fraction of 0.6 "
+                  "(docs/analysis.md)"});
+      v.key(s.lacey_min_particles,
+            {.name = "lacey_min_particles",
+             .bounds = between(1, 1000000, false, false),
+             .used = used,
+             .origin = kFromDemix,
+             .doc = "sample cells holding fewer particles are left out of the Lacey index"});
     }
   } analysis;
 

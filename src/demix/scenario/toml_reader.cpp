@@ -210,7 +210,9 @@ class Reader {
     if (!n) return;
     if (n->is_string()) {
       if (n->value<std::string>().value() != "auto")
-        fail(k.name, "must be \"auto\" or a time step in seconds");
+        fail(k.name, fmt::format("must be \"auto\" or {}", k.unit == "s" ? "a time step in seconds"
+                                                           : k.unit == "m" ? "a length in m"
+                                                                           : "a number"));
       f.reset();
       return;
     }
