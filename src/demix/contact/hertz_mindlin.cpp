@@ -17,6 +17,20 @@ namespace {
 /// of this overlap it is 1.8 times lower.
 constexpr double kReferenceOverlap = 0.05;
 
+/// Two spheres of the reference radius r head-on: at contact.impact_velocity,
+/// or at the speed whose largest overlap is kReferenceOverlap of r.
+ReferenceCollision reference_collision(const HertzMindlinLaw::Settings& s, const LawContext& c,
+                                       const HertzMindlinParams& pair, const HertzCollision& unit) {
+  const double r = c.reference_radius, r_eff = 0.5 * r;
+  const double m_eff = 0.5 * sphere_mass(r, c.density);
+  const double v = s.impact_velocity
+                       ? *s.impact_velocity
+                       : hertz_speed_for_length(pair.e_star, r_eff, m_eff,
+                                                kReferenceOverlap * r / unit.max_overlap);
+  const double t_c = unit.contact_time * hertz_scales(pair.e_star, r_eff, m_eff, v).time;
+  return {r, c.density, v, t_c};
+}
+
 }  // namespace
 
 HertzMindlinLaw HertzMindlinLaw::set_up(const Settings& s, const LawContext& c, LawDerived& d) {
@@ -29,6 +43,7 @@ HertzMindlinLaw HertzMindlinLaw::set_up(const Settings& s, const LawContext& c, 
     p->damping_n = zeta;
     p->damping_t = kappa;
     p->mu = c.friction;
+    p->sampling = c.sampling;
   }
   const HertzCollision unit = hertz_collision(zeta);
   d.restitution = unit.restitution;  // the same for every size, speed and wall
@@ -78,6 +93,7 @@ HertzMindlinLaw HertzMindlinLaw::set_up(const Settings& s, const LawContext& c, 
     d.min_steps = 5;
     d.time_scale_what = fmt::format("the Rayleigh time of a {:.4g} m sphere", r);
   }
+  d.reference_collision = reference_collision(s, c, law.pair_params, unit);
   d.damping_remedy = "raise material.restitution or lower contact.tangential_damping";
   d.law_values = {{"E*_pair", law.pair_params.e_star, "Pa"},
                   {"G*_pair", law.pair_params.g_star, "Pa"},

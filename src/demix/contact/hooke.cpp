@@ -11,7 +11,10 @@ namespace demix::contact {
 
 HookeLaw HookeLaw::set_up(const Settings& s, const LawContext& c, LawDerived& d) {
   const double m_ref = sphere_mass(c.reference_radius, c.density);
-  d.restitution = hooke_collision(s.k_n, 0.5 * m_ref, s.gamma_n).restitution;
+  const CollisionOutcome reference = hooke_collision(s.k_n, 0.5 * m_ref, s.gamma_n);
+  d.restitution = reference.restitution;
+  // Its e does not depend on the speed: any will do.
+  d.reference_collision = {c.reference_radius, c.density, 1.0, reference.contact_time};
   // The lightest contact, two of the smallest spheres, is the shortest (a
   // wall contact has twice the effective mass).
   const double m_small = sphere_mass(c.radius_min, c.density);
@@ -32,7 +35,7 @@ HookeLaw HookeLaw::set_up(const Settings& s, const LawContext& c, LawDerived& d)
                   {"gamma_t", s.gamma_t, "1/s"},
                   {"mu", c.friction, ""}};
   HookeLaw law;
-  law.params = {s.k_n, s.k_t, s.gamma_n, s.gamma_t, c.friction};
+  law.params = {s.k_n, s.k_t, s.gamma_n, s.gamma_t, c.friction, c.sampling};
   return law;
 }
 

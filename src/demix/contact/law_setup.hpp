@@ -3,7 +3,9 @@
 // `set_up(settings, context, derived)` (paper_law.cpp, hertz_mindlin.cpp,
 // hooke.cpp) turns its scenario keys into its parameters: the stiffness, the
 // damping for the requested restitution, the time the step must resolve and
-// the fastest damping rate, which the scenario's dt is checked against.
+// the fastest damping rate, which the scenario's dt is checked against, and
+// the reference collision on which the scenario calibrates the law's normal
+// damping for the run's integrator and dt (scenario/step_calibration.hpp).
 #pragma once
 
 #include <numbers>
@@ -12,6 +14,7 @@
 #include <string_view>
 #include <vector>
 
+#include "demix/contact/step_edges.hpp"
 #include "demix/core/schema.hpp"
 
 namespace demix::contact {
@@ -23,6 +26,19 @@ struct LawContext {
   double friction = 0;          ///< Coulomb coefficient mu (material.friction)
   double radius_min = 0;        ///< the smallest particle's radius, m
   double reference_radius = 0;  ///< radius of the reference (mean-sized) pair, m
+  /// How the run's integrator samples the forces: the laws' edge corrections
+  /// (step_edges.hpp) follow it; kUncorrected leaves the edges as they fall.
+  StepSampling sampling = StepSampling::kUncorrected;
+};
+
+/// A head-on collision of two spheres of one size: the one on which the
+/// scenario calibrates a law's normal damping for the run's integrator and
+/// dt (scenario/step_calibration.hpp).
+struct ReferenceCollision {
+  double radius = 0;        ///< m, of both spheres
+  double density = 0;       ///< kg/m^3
+  double speed = 0;         ///< closing speed, m/s
+  double contact_time = 0;  ///< its duration under the continuous law, s
 };
 
 /// One parameter of a law as derived, for `demix validate` and summary.json.
@@ -50,6 +66,11 @@ struct LawDerived {
   /// and the time step").
   double damping_rate = 0;
   std::string damping_remedy;  ///< what a user can change to lower damping_rate
+  /// The reference pair's collision (restitution is its e): the linear laws
+  /// at any speed (their e does not depend on it), hertz_mindlin at
+  /// contact.impact_velocity or at the speed whose largest overlap is 5 % of
+  /// the reference radius.
+  ReferenceCollision reference_collision;
 
   /// The law value of this name, if the law has one.
   std::optional<double> law_value(std::string_view name) const {

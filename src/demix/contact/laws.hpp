@@ -7,6 +7,9 @@
 //                         contact (laws whose parameters differ against a wall
 //                         keep two parameter sets)
 //   set_up(settings, context, derived)   the law for a scenario (law_setup.hpp)
+//   kDampingName, normal_damping(), set_normal_damping()
+//                         its normal damping, which the scenario calibrates for
+//                         the run's integrator and dt (scenario/step_calibration.hpp)
 // and one entry here, in ContactLaw. Everything else (the reader, the JSON
 // echo, the key tables of docs/scenario.md, validate, the force pass) follows
 // from this list. The engine's pair loop is a template on the law: one loop,

@@ -13,6 +13,7 @@ PaperLaw PaperLaw::set_up(const Settings& s, const LawContext& c, LawDerived& d)
   PaperParams& p = law.params;
   p = paper_stiffness(s.youngs_modulus, s.poisson_ratio);
   p.mu = c.friction;
+  p.sampling = c.sampling;
   // Equal pair of radius r: r_eff = r/2, m_eff = m/2; the same frequency as
   // one sphere on a wall (r_eff = r, m_eff = m).
   const auto pair_frequency = [&](double r) {
@@ -27,7 +28,10 @@ PaperLaw PaperLaw::set_up(const Settings& s, const LawContext& c, LawDerived& d)
   // unstable there at dt = t_c/20 (docs/contact-laws.md, "Damping and the
   // time step").
   p.gamma_t = s.gamma_t ? *s.gamma_t : 2.0 / 7.0 * p.gamma_n;
-  d.restitution = paper_collision(w_ref, p.gamma_n).restitution;
+  const CollisionOutcome reference = paper_collision(w_ref, p.gamma_n);
+  d.restitution = reference.restitution;
+  // Its e does not depend on the speed: any will do.
+  d.reference_collision = {c.reference_radius, c.density, 1.0, reference.contact_time};
   const double w_small_pair = pair_frequency(c.radius_min);
   const double w_small_wall =
       paper_frequency(p.k_n, c.radius_min, sphere_mass(c.radius_min, c.density));

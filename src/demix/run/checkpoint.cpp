@@ -38,7 +38,7 @@ static_assert(sizeof(WallList) == 5 * sizeof(std::vector<int>),
               "WallList changed: update describe(WallList) in checkpoint.cpp");
 static_assert(sizeof(PbAccumulator) == 8 + 2 * 8 + 2 * sizeof(Vec3),
               "PbAccumulator changed: update describe(PbAccumulator) in checkpoint.cpp");
-static_assert(sizeof(PlaneField) == 2 * 8 + 3 * sizeof(std::vector<int>),
+static_assert(sizeof(PlaneField) == 2 * 8 + 9 * sizeof(std::vector<int>),
               "PlaneField changed: update describe(PlaneField) in checkpoint.cpp");
 static_assert(sizeof(VelocityFieldAccumulator) ==
                   sizeof(Vec3) + 8 + 3 * 8 + 3 * sizeof(PlaneField) + 8,
@@ -47,6 +47,12 @@ static_assert(sizeof(TrajectoryRecorder) == 2 * sizeof(std::vector<int>),
               "TrajectoryRecorder changed: update its describe() in checkpoint.cpp");
 static_assert(sizeof(RadiusHistogram) == 2 * 8 + sizeof(std::vector<int>) + 2 * 8,
               "RadiusHistogram changed: update its describe() in checkpoint.cpp");
+static_assert(sizeof(IndexCounts) == 3 * 8,
+              "IndexCounts changed: update describe_analysis() in checkpoint.cpp");
+static_assert(sizeof(PaperAnalysisState) ==
+                  sizeof(PbAccumulator) + sizeof(VelocityFieldAccumulator) +
+                      sizeof(TrajectoryRecorder) + sizeof(RadiusHistogram) + sizeof(IndexCounts),
+              "PaperAnalysisState changed: update describe_analysis() in checkpoint.cpp");
 
 // --- one description of each struct, used both to write and to read ---
 
@@ -92,6 +98,7 @@ void describe_progress(A& a, S& p) {
   a(p.preparation_wall_seconds);
   a(p.max_overlap_run), a(p.max_overlap_sample), a(p.overlap_sum), a(p.overlap_samples);
   a(p.next_snapshot), a(p.timeseries_bytes), a(p.production_wall_seconds), a(p.wall_seconds);
+  a(p.phase_locked), a(p.phase_locked_rows);
 }
 
 template <class A, class S>
@@ -110,11 +117,15 @@ void describe_analysis(A& a, S& s) {
   a(pb.samples), a(pb.t_first), a(pb.t_last), a(pb.last_mean_sq), a(pb.integral);
   auto& v = s.velocity;
   a(v.box), a(v.cell), a(v.n), a(v.samples);
-  for (auto& f : v.plane)
+  for (auto& f : v.plane) {
     a(f.n_a), a(f.n_b), a(f.sum_a), a(f.sum_b), a(f.count);
+    a(f.msum_a), a(f.msum_b), a(f.mass), a(f.tsum_a), a(f.tsum_b), a(f.occupied);
+  }
   a(s.trajectories.chosen), a(s.trajectories.rows);
   auto& h = s.histogram;
   a(h.r_min), a(h.r_max), a(h.counts), a(h.below), a(h.above);
+  auto& n = s.counts;
+  a(n.samples), a(n.lacey_nan), a(n.phi_nan);
 }
 
 void put_section(ByteWriter& out, std::string_view tag, const ByteWriter& section) {
@@ -122,8 +133,8 @@ void put_section(ByteWriter& out, std::string_view tag, const ByteWriter& sectio
   out.put_string(section.bytes());
 }
 
-ByteWriter encode_simulation(const Simulation& sim) {
-  ByteWriter w;
+/// The simulation section's content (the particles, the lists, the clock).
+void put_simulation_body(ByteWriter& w, const Simulation& sim) {
   Save save{w};
   // Particles: every field with its name, so that a build whose field list
   // differs refuses the file instead of misreading it. for_each_field has no
@@ -147,7 +158,16 @@ ByteWriter encode_simulation(const Simulation& sim) {
   w.put(sim.steps_since_origin());
   w.put(sim.time_origin());
   w.put_bool(sim.bodies_frozen());
-  return w;
+}
+
+/// The simulation section, written straight into `w` (the state is most of
+/// a checkpoint: no copy of it is made), its length measured first.
+void put_simulation(ByteWriter& w, const Simulation& sim) {
+  w.put_string("simulation");
+  ByteWriter length(ByteWriter::Mode::kMeasure);
+  put_simulation_body(length, sim);
+  w.put<std::uint64_t>(length.size());
+  put_simulation_body(w, sim);
 }
 
 SimulationState decode_simulation(ByteReader& r, const std::string& name) {
@@ -225,11 +245,12 @@ void check_structure(SimulationState& s, const WallSet& walls, bool gear, const 
 
 }  // namespace
 
-std::string encode_checkpoint(const ScenarioSource& source, const Derived& derived,
-                              const RunProgress& progress, const Simulation& sim,
-                              const PaperAnalysisState* analysis,
-                              const std::vector<VtkMoment>* vtk) {
-  ByteWriter payload;
+namespace {
+
+/// The payload: the sections, each a tag and its bytes.
+void put_payload(ByteWriter& file, const ScenarioSource& source, const Derived& derived,
+                 const RunProgress& progress, const Simulation& sim,
+                 const PaperAnalysisState* analysis, const std::vector<VtkMoment>* vtk) {
   {
     ByteWriter meta;
     meta.put_string(DEMIX_VERSION);
@@ -238,20 +259,20 @@ std::string encode_checkpoint(const ScenarioSource& source, const Derived& deriv
     meta.put_string(source.text);
     meta.put_strings(source.overrides);
     meta.put(derived_fingerprint(derived));
-    put_section(payload, "meta", meta);
+    put_section(file, "meta", meta);
   }
   {
     ByteWriter run;
     Save save{run};
     describe_progress(save, progress);
-    put_section(payload, "run", run);
+    put_section(file, "run", run);
   }
-  put_section(payload, "simulation", encode_simulation(sim));
+  put_simulation(file, sim);
   if (analysis) {
     ByteWriter a;
     Save save{a};
     describe_analysis(save, *analysis);
-    put_section(payload, "analysis", a);
+    put_section(file, "analysis", a);
   }
   if (vtk) {
     ByteWriter v;
@@ -261,24 +282,49 @@ std::string encode_checkpoint(const ScenarioSource& source, const Derived& deriv
       v.put_string(m.particles_file);
       v.put_string(m.bodies_file);
     }
-    put_section(payload, "vtk", v);
+    put_section(file, "vtk", v);
   }
+}
 
-  ByteWriter file;
+/// The header: magic, version, byte order, the payload's size and checksum
+/// (measured: a first pass over the payload that stores nothing).
+void put_header(ByteWriter& file, const ByteWriter& measured) {
   file.put(kMagic);
   file.put(kCheckpointVersion);
   file.put(kByteOrderMark);
-  file.put<std::uint64_t>(payload.bytes().size());
-  file.put(fnv1a64(payload.bytes()));
-  std::string out = file.take();
-  out += payload.bytes();
-  return out;
+  file.put<std::uint64_t>(measured.size());
+  file.put(measured.hash());
+}
+
+}  // namespace
+
+std::string encode_checkpoint(const ScenarioSource& source, const Derived& derived,
+                              const RunProgress& progress, const Simulation& sim,
+                              const PaperAnalysisState* analysis,
+                              const std::vector<VtkMoment>* vtk) {
+  ByteWriter measured(ByteWriter::Mode::kMeasure);
+  put_payload(measured, source, derived, progress, sim, analysis, vtk);
+  ByteWriter file;
+  file.reserve(kHeaderSize + measured.size());
+  put_header(file, measured);
+  put_payload(file, source, derived, progress, sim, analysis, vtk);
+  return file.take();
 }
 
 void write_checkpoint(const std::string& path, const ScenarioSource& source, const Derived& derived,
                       const RunProgress& progress, const Simulation& sim,
                       const PaperAnalysisState* analysis, const std::vector<VtkMoment>* vtk) {
-  write_file_atomically(path, encode_checkpoint(source, derived, progress, sim, analysis, vtk));
+  // The same bytes as encode_checkpoint, streamed to the file a megabyte
+  // at a time: a checkpoint never holds a copy of the state in memory.
+  ByteWriter measured(ByteWriter::Mode::kMeasure);
+  put_payload(measured, source, derived, progress, sim, analysis, vtk);
+  write_file_atomically(path, [&](const PieceSink& put) {
+    ByteWriter file;
+    file.stream_to(put);
+    put_header(file, measured);
+    put_payload(file, source, derived, progress, sim, analysis, vtk);
+    file.flush();
+  });
 }
 
 namespace {
@@ -409,7 +455,9 @@ void restore_analysis(PaperAnalysis& analysis, PaperAnalysisState&& s, const std
     const PlaneField& f = v.plane[k];
     const std::size_t cells = f.n_a * f.n_b;
     fits = f.n_a == fresh.velocity.plane[k].n_a && f.n_b == fresh.velocity.plane[k].n_b &&
-           f.sum_a.size() == cells && f.sum_b.size() == cells && f.count.size() == cells;
+           f.sum_a.size() == cells && f.sum_b.size() == cells && f.count.size() == cells &&
+           f.msum_a.size() == cells && f.msum_b.size() == cells && f.mass.size() == cells &&
+           f.tsum_a.size() == cells && f.tsum_b.size() == cells && f.occupied.size() == cells;
   }
   if (!fits) damaged(name, "the analysis state does not match the scenario's analysis");
   analysis.state() = std::move(s);

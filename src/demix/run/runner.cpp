@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <functional>
 #include <optional>
@@ -25,6 +26,7 @@
 #include "demix/run/checkpoint.hpp"
 #include "demix/run/stop_signal.hpp"
 #include "demix/run/summary.hpp"
+#include "demix/run/thread_tuner.hpp"
 #include "demix/run/time_series.hpp"
 #include "demix/run/trigger.hpp"
 #include "demix/scenario/setup.hpp"
@@ -117,11 +119,13 @@ class Run {
   PhasePlan preparation_plan();
   PhasePlan production_plan();
   void advance(PhasePlan& plan);
+  void tune_threads();
   void end_preparation();
   void start_production();
 
   // Observers.
   void write_sample();
+  void write_phase_locked();
   void write_snapshots(std::uint64_t k);
   void save_checkpoint();
   Observer checkpoint_observer(std::uint64_t unit);
@@ -145,12 +149,20 @@ class Run {
   BlowUpGuard guard_;
   std::optional<PaperAnalysis> analysis_;
   Sampler sampler_;
+  const PhaseLock lock_;  ///< the bodies' common period: phase_locked.csv
   StreamingFile series_;
   std::vector<std::pair<std::uint64_t, double>> snapshots_;  ///< (step, time), sorted
   std::optional<VtkSeries> vtk_;
   Progress progress_{false, "", 0.0};
   std::uint64_t first_step_ = 0;     ///< of this session in the phase
   std::optional<Phase> resumed_in_;  ///< the phase a checkpoint resumes, until it runs
+  // The thread count: fixed (--threads, OMP_NUM_THREADS) or chosen while the
+  // run goes on (thread_tuner.hpp); either way the results are the same bits.
+  const int max_threads_ = omp_get_max_threads();
+  std::optional<ThreadTuner> tuner_;
+  int threads_now_ = max_threads_;
+  std::vector<std::uint64_t> steps_at_;  ///< this session's steps by thread count - 1
+  std::uint64_t session_steps_ = 0;
 };
 
 std::optional<PaperAnalysis> make_analysis(const Scenario& sc, const Derived& d,
@@ -173,14 +185,22 @@ Run::Run(const Scenario& sc, const RunOptions& opt, Prepared prepared)
       // depend on the order or the positions of the particles), so that a bad
       // analysis is refused before the folder is touched.
       analysis_(make_analysis(sc, d_, sim_.particles())),
-      sampler_(sim_.walls(), analysis_ ? &*analysis_ : nullptr) {
+      sampler_(sim_.walls(), analysis_ ? &*analysis_ : nullptr),
+      lock_(find_phase_lock(sim_.walls().bodies(), sc.simulation.duration)) {
   for (double t : sc.output.snapshots)
     snapshots_.emplace_back(std::uint64_t(std::llround(t / d_.dt)), t);
   std::sort(snapshots_.begin(), snapshots_.end());
+  if (opt.threads == 0 && std::getenv("OMP_NUM_THREADS") == nullptr && max_threads_ > 1)
+    tuner_.emplace(max_threads_);
+  steps_at_.assign(std::size_t(max_threads_), 0);
 }
 
 void Run::create_folder() {
   prepare_output_dir(dir_, opt_.overwrite);
+  // An earlier run's phase-locked rows must not stand beside this run's
+  // outputs (this run may have no period).
+  std::error_code ec;
+  fs::remove(path("phase_locked.csv"), ec);
   open_vtk();
 }
 
@@ -233,6 +253,7 @@ void Run::advance(PhasePlan& plan) {
   if (fresh) notify({0, false});
   for (std::uint64_t k = prog_.step; k < plan.max_steps;) {
     sim_.step();
+    tune_threads();
     prog_.step = ++k;
     prog_.max_overlap_sample =
         std::max(prog_.max_overlap_sample, sim_.last_forces().max_relative_overlap);
@@ -242,6 +263,16 @@ void Run::advance(PhasePlan& plan) {
     if (now.last) break;
   }
   progress_.finish();
+}
+
+/// After each step: counts it, and lets the tuner change the thread count
+/// for the next ones.
+void Run::tune_threads() {
+  ++steps_at_[std::size_t(threads_now_ - 1)];
+  ++session_steps_;
+  if (!tuner_) return;
+  const int t = tuner_->update(session_steps_, wall_.seconds());
+  if (t != threads_now_) omp_set_num_threads(threads_now_ = t);
 }
 
 PhasePlan Run::preparation_plan() {
@@ -296,6 +327,9 @@ PhasePlan Run::production_plan() {
   p.observers.push_back({Trigger::always(), [this](const StepInfo&) { guard_.quick_check(); }});
   p.observers.push_back({samples, [this](const StepInfo&) { guard_.check(); }});
   p.observers.push_back({samples, [this](const StepInfo&) { write_sample(); }});
+  if (lock_.periodic)
+    p.observers.push_back({Trigger::on(phase_locked_steps(lock_, d_, sc_.simulation.duration)),
+                           [this](const StepInfo&) { write_phase_locked(); }});
   p.observers.push_back({Trigger::on(std::move(snapshot_steps)),
                          [this](const StepInfo& s) { write_snapshots(s.step); }});
   if (vtk_)
@@ -332,9 +366,21 @@ Json Run::finish() {
   write_particle_csv(path("particles_final.csv"), sim_.particles());
   series_.commit();
   if (analysis_) analysis_->write_files(dir_);
+  if (lock_.periodic)
+    write_file_atomically(path("phase_locked.csv"),
+                          sampler_.phase_header(sim_.walls()) + prog_.phase_locked);
   const Json summary =
-      run_summary({sc_, dir_, d_, prog_, sim_, analysis_ ? &*analysis_ : nullptr,
-                   vtk_ ? &vtk_->moments() : nullptr, omp_get_max_threads(), wall_.seconds()});
+      run_summary({sc_,
+                   dir_,
+                   d_,
+                   prog_,
+                   sim_,
+                   analysis_ ? &*analysis_ : nullptr,
+                   vtk_ ? &vtk_->moments() : nullptr,
+                   &lock_,
+                   {max_threads_, tuner_.has_value(), steps_at_, tuner_ ? tuner_->switches() : 0,
+                    tuner_ ? tuner_->rates() : std::vector<double>{}},
+                   wall_.seconds()});
   write_file_atomically(path("summary.json"), summary.dump());
   checkpoints_.remove();  // the run is complete: nothing left to resume
   return summary;
@@ -350,6 +396,13 @@ void Run::write_sample() {
   ++prog_.overlap_samples;
   prog_.max_overlap_run = std::max(prog_.max_overlap_run, prog_.max_overlap_sample);
   prog_.max_overlap_sample = 0.0;
+}
+
+/// A row of phase_locked.csv, kept with the run's progress (and so in its
+/// checkpoints) until the file is written at the end.
+void Run::write_phase_locked() {
+  prog_.phase_locked += sampler_.phase_row(sim_, prog_.phase_locked_rows);
+  ++prog_.phase_locked_rows;
 }
 
 /// particles_t<time>.csv of the snapshot times that fall on step k.

@@ -2,15 +2,27 @@
 // record of a complete run.
 #pragma once
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "demix/analysis/paper_analysis.hpp"
+#include "demix/analysis/phase_lock.hpp"
 #include "demix/engine/simulation.hpp"
 #include "demix/io/json.hpp"
 #include "demix/run/checkpoint.hpp"
 #include "demix/scenario/scenario.hpp"
 
 namespace demix {
+
+/// The threads of the run's last session (summary.json's `threads`).
+struct ThreadRecord {
+  int max = 1;                          ///< the count asked for (--threads, or every core)
+  bool tuned = false;                   ///< chosen while running (no --threads)
+  std::vector<std::uint64_t> steps_at;  ///< steps run with 1, 2, ... threads
+  int switches = 0;                     ///< times the tuner changed its choice
+  std::vector<double> rates;            ///< steps per wall s measured by count (tuned only)
+};
 
 /// Everything summary.json reports, at the end of a complete run.
 struct RunRecord {
@@ -21,7 +33,8 @@ struct RunRecord {
   const Simulation& sim;                        ///< the final state
   const PaperAnalysis* analysis = nullptr;      ///< the paper's measures, or null
   const std::vector<VtkMoment>* vtk = nullptr;  ///< the ParaView series, or null
-  int threads = 1;
+  const PhaseLock* phase_lock = nullptr;        ///< the bodies' common period, or null
+  ThreadRecord threads;
   double wall_seconds = 0.0;  ///< of the whole run, over every session
 };
 

@@ -19,9 +19,11 @@ std::vector<Plane> box_planes(const Scenario& sc);
 Particles make_particles(const Scenario& sc);
 
 /// Contact law, damping, contact time and time step for these particles, in
-/// named steps: the size range, the law's set-up, the time step (a given one
-/// checked against the damping and the time scale unless forced), the step
-/// counts, the memory estimate. Throws InputError.
+/// named steps: the size range, the law's set-up (with the edge corrections
+/// of the run's integrator), the time step (a given one checked against the
+/// damping and the time scale unless forced), the step counts, the normal
+/// damping calibrated for the integrator and dt (step_calibration.hpp), the
+/// memory estimate. Throws InputError.
 Derived derive(const Scenario& sc, const Particles& p);
 
 /// What `demix validate` and `demix run` both do before the first step: the

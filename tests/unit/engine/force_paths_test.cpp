@@ -1,7 +1,9 @@
 // The force pass's two forms of one computation give the same bits, on
 // random blocks: the pair listing's reference (scalar) form and its AVX-512
 // form, and each contact kernel's vectorised loop and the same kernel run
-// one contact at a time (its scalar form), for every contact law.
+// one contact at a time (its scalar form), for every contact law, without
+// and with the edge corrections of either integrator (contact/step_edges.hpp;
+// every other contact placed near an edge, so that they act).
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -116,38 +118,92 @@ void copy_pair(Block& a, std::size_t c, Block& one) {
   one.pair_i[0] = a.pair_i[c], one.pair_j[0] = a.pair_j[c];
 }
 
-const contact::ContactLaw kLaws[] = {test::paper_law(), test::hooke_law(),
-                                     test::hertz_mindlin_law()};
+/// The three laws with the edge corrections of `sampling`.
+std::vector<contact::ContactLaw> laws(contact::StepSampling sampling) {
+  return {test::paper_law(sampling), test::hooke_law(sampling), test::hertz_mindlin_law(sampling)};
+}
+
+constexpr contact::StepSampling kSamplings[] = {contact::StepSampling::kUncorrected,
+                                                contact::StepSampling::kPredicted,
+                                                contact::StepSampling::kKickDrift};
+
+/// The number of the n contacts whose results differ between a and b.
+std::size_t count_differing(const ContactResults& a, const ContactResults& b, std::size_t n) {
+  std::size_t k = 0;
+  for (std::size_t c = 0; c < n; ++c)
+    k += !same_bits(a.from(c), b.from(c), 1);
+  return k;
+}
+
+/// A copy of the n results of `from`.
+ColumnTable<ContactResults> copy_results(const ContactResults& from, std::size_t n) {
+  ColumnTable<ContactResults> t;
+  t.reserve(n);
+  const ContactResults to = t.columns();
+  for (std::size_t c = 0; c < n; ++c) {
+    to.force.store(c, from.force.load(c));
+    to.arm_cross.store(c, from.arm_cross.load(c));
+    to.spring.store(c, from.spring.load(c));
+    to.overlap_ratio[c] = from.overlap_ratio[c];
+  }
+  return t;
+}
 
 TEST(ForcePaths, PairKernelLoopMatchesOneContactAtATimeForEveryLaw) {
   const RandomBed bed(7, 800);
   const std::uint32_t n = std::uint32_t(bed.p.size());
   const double dt = 2e-5;
-  for (const contact::ContactLaw& law : kLaws) {
-    PairList pl = bed.nb.pairs;
-    std::vector<std::uint32_t> slot(pl.entries());
-    Block all, one;
-    all.reserve_pairs(pl.entries() + 8);
-    one.reserve_pairs(1);
-    const std::size_t nc =
-        detail::list_touching_pairs_scalar(bed.p, pl, 0, n, all, slot.data(), pl.entries());
-    ASSERT_GT(nc, 1000u);
-    ColumnTable<ReactionColumns> reactions, reaction;
-    reactions.reserve(nc);
-    reaction.reserve(1);
-    detail::run_pair_kernel(law, bed.p, nc, dt, all, reactions.columns());
-    const ContactResults out = all.pair.columns().out;
-    const ReactionColumns rs = reactions.columns();
-    std::size_t differ = 0;
-    for (std::size_t c = 0; c < nc; ++c) {
-      copy_pair(all, c, one);
-      detail::run_pair_kernel(law, bed.p, 1, dt, one, reaction.columns());
-      const ContactResults o = one.pair.columns().out;
-      const ReactionColumns r = reaction.columns();
-      differ += !(same_bits(o, out.from(c), 1) && same_bits(r.force, rs.force.from(c), 1) &&
-                  same_bits(r.torque, rs.torque.from(c), 1));
+  for (contact::StepSampling sampling : kSamplings) {
+    const std::vector<contact::ContactLaw> corrected = laws(sampling),
+                                           plain = laws(contact::StepSampling::kUncorrected);
+    for (std::size_t l = 0; l < corrected.size(); ++l) {
+      const contact::ContactLaw& law = corrected[l];
+      PairList pl = bed.nb.pairs;
+      std::vector<std::uint32_t> slot(pl.entries());
+      Block all, one;
+      all.reserve_pairs(pl.entries() + 8);
+      one.reserve_pairs(1);
+      const std::size_t nc =
+          detail::list_touching_pairs_scalar(bed.p, pl, 0, n, all, slot.data(), pl.entries());
+      ASSERT_GT(nc, 1000u);
+      // Every other pair within the steps in which a contact starts or ends
+      // (or about to): overlaps below 1e-5 m, less than the approach of one
+      // step at most of the bed's speeds (up to 1.7 m/s, and up to 0.9 m/s
+      // of spin at the contact).
+      Rng rng(11);
+      const PairColumns in = all.pair.columns();
+      for (std::size_t c = 0; c < nc; c += 2) {
+        const double rs = in.radius_i[c] + in.radius_j[c], dist = std::sqrt(in.d2[c]);
+        const Vec3 d = in.d.load(c) * ((rs - rng.uniform(0.0, 1e-5)) / dist);
+        in.d.store(c, d);
+        in.d2[c] = norm2(d);
+      }
+      ColumnTable<ReactionColumns> reactions, reaction;
+      reactions.reserve(nc);
+      reaction.reserve(1);
+      detail::run_pair_kernel(plain[l], bed.p, nc, dt, all, reactions.columns());
+      const ColumnTable<ContactResults> plain_out = copy_results(all.pair.columns().out, nc);
+      detail::run_pair_kernel(law, bed.p, nc, dt, all, reactions.columns());
+      const ContactResults out = all.pair.columns().out;
+      const ReactionColumns rs = reactions.columns();
+      // With the corrections on, the edges are exercised: measured, 20 %
+      // of the pairs differ from the uncorrected law (hooke: 42 %).
+      const std::size_t edged = count_differing(out, plain_out.columns(), nc);
+      if (sampling != contact::StepSampling::kUncorrected) {
+        EXPECT_GT(edged, nc / 10) << contact::law_name(law);
+      }
+      std::size_t differ = 0;
+      for (std::size_t c = 0; c < nc; ++c) {
+        copy_pair(all, c, one);
+        detail::run_pair_kernel(law, bed.p, 1, dt, one, reaction.columns());
+        const ContactResults o = one.pair.columns().out;
+        const ReactionColumns r = reaction.columns();
+        differ += !(same_bits(o, out.from(c), 1) && same_bits(r.force, rs.force.from(c), 1) &&
+                    same_bits(r.torque, rs.torque.from(c), 1));
+      }
+      EXPECT_EQ(differ, 0u) << contact::law_name(law) << " sampling " << int(sampling) << ": of "
+                            << nc << " pairs";
     }
-    EXPECT_EQ(differ, 0u) << contact::law_name(law) << ": of " << nc << " pairs";
   }
 }
 
@@ -160,34 +216,49 @@ TEST(ForcePaths, WallKernelLoopMatchesOneContactAtATimeForEveryLaw) {
   all.reserve_walls(nw);
   one.reserve_walls(1);
   // Random wall contacts: any particle, normal, overlap (up to 5 % of the
-  // radius), wall velocity and spring.
+  // radius; every other one below 1e-5 m, within the steps in which a
+  // contact starts or ends), wall velocity and spring.
   const WallColumns in = all.wall.columns();
   for (std::size_t c = 0; c < nw; ++c) {
     const auto i = std::uint32_t(rng.uniform(0.0, double(bed.p.size()) - 1e-9));
     const Vec3 n{rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)};
     in.normal.store(c, n * (1.0 / norm(n)));
-    in.overlap[c] = rng.uniform(0.0, 0.05) * bed.p.radius[i];
+    in.overlap[c] = c % 2 == 0 ? rng.uniform(0.0, 1e-5) : rng.uniform(0.0, 0.05) * bed.p.radius[i];
     in.velocity.store(c, Vec3{rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)});
     const double s = rng.uniform(0.0, 1.0) < 0.5 ? 1e-5 : 1e-3;
     in.spring_in.store(c, Vec3{rng.uniform(-s, s), rng.uniform(-s, s), rng.uniform(-s, s)});
     all.wall_i[c] = i;
   }
-  for (const contact::ContactLaw& law : kLaws) {
-    detail::run_wall_kernel(law, bed.p, nw, dt, all);
-    const ContactResults out = all.wall.columns().out;
-    const WallColumns to = one.wall.columns();
-    std::size_t differ = 0;
-    for (std::size_t c = 0; c < nw; ++c) {
-      to.normal.store(0, in.normal.load(c));
-      to.overlap[0] = in.overlap[c];
-      to.velocity.store(0, in.velocity.load(c));
-      to.spring_in.store(0, in.spring_in.load(c));
-      one.wall_i[0] = all.wall_i[c];
-      detail::run_wall_kernel(law, bed.p, 1, dt, one);
-      const ContactResults o = one.wall.columns().out;
-      differ += !same_bits(o, out.from(c), 1);
+  for (contact::StepSampling sampling : kSamplings) {
+    const std::vector<contact::ContactLaw> corrected = laws(sampling),
+                                           plain = laws(contact::StepSampling::kUncorrected);
+    for (std::size_t l = 0; l < corrected.size(); ++l) {
+      const contact::ContactLaw& law = corrected[l];
+      detail::run_wall_kernel(plain[l], bed.p, nw, dt, all);
+      const ColumnTable<ContactResults> plain_out = copy_results(all.wall.columns().out, nw);
+      detail::run_wall_kernel(law, bed.p, nw, dt, all);
+      const ContactResults out = all.wall.columns().out;
+      // Measured: 23 % of the contacts differ from the uncorrected law
+      // (hooke: 44 %).
+      const std::size_t edged = count_differing(out, plain_out.columns(), nw);
+      if (sampling != contact::StepSampling::kUncorrected) {
+        EXPECT_GT(edged, nw / 10) << contact::law_name(law);
+      }
+      const WallColumns to = one.wall.columns();
+      std::size_t differ = 0;
+      for (std::size_t c = 0; c < nw; ++c) {
+        to.normal.store(0, in.normal.load(c));
+        to.overlap[0] = in.overlap[c];
+        to.velocity.store(0, in.velocity.load(c));
+        to.spring_in.store(0, in.spring_in.load(c));
+        one.wall_i[0] = all.wall_i[c];
+        detail::run_wall_kernel(law, bed.p, 1, dt, one);
+        const ContactResults o = one.wall.columns().out;
+        differ += !same_bits(o, out.from(c), 1);
+      }
+      EXPECT_EQ(differ, 0u) << contact::law_name(law) << " sampling " << int(sampling) << ": of "
+                            << nw << " wall contacts";
     }
-    EXPECT_EQ(differ, 0u) << contact::law_name(law) << ": of " << nw << " wall contacts";
   }
 }
 

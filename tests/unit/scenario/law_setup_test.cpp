@@ -159,7 +159,10 @@ TEST(LawSetup, PaperLawIsUnchanged) {
   ASSERT_TRUE(std::holds_alternative<contact::PaperLaw>(d.law));
   EXPECT_NEAR(d.restitution, 0.5, 1e-12);
   const auto& law = std::get<contact::PaperLaw>(d.law);
-  EXPECT_DOUBLE_EQ(law.params.gamma_t, 2.0 / 7.0 * law.params.gamma_n);
+  // gamma_t is 2/7 of the continuous law's gamma_n; the law runs with
+  // gamma_n calibrated for the integrator and dt (scenario/step_calibration.hpp).
+  EXPECT_DOUBLE_EQ(law.params.gamma_t, 2.0 / 7.0 * d.law_value("gamma_n").value());
+  EXPECT_EQ(law.params.gamma_n, d.law_value("gamma_n_run").value());
   EXPECT_EQ(d.time_scale, d.contact_time);
 }
 
