@@ -19,6 +19,13 @@ find_package(OpenMP REQUIRED)
 find_package(fmt REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
+# Domain decomposition (src/demix/parallel): MPI (Open MPI) and Zoltan's RCB.
+find_package(MPI REQUIRED COMPONENTS CXX)
+# Zoltan's CMake package gives its include folder; the library is linked by
+# file, as its imported target also names the static link's Scotch libraries
+# (the shared library records what it needs itself).
+find_package(Zoltan REQUIRED CONFIG)
+find_library(DEMIX_ZOLTAN_LIBRARY NAMES ${Zoltan_LIBRARIES} HINTS ${Zoltan_LIBRARY_DIRS} REQUIRED)
 
 # Warnings everywhere. -ffp-contract=off: no fused multiply-add contraction,
 # so results do not depend on the instruction set the compiler picks.
@@ -42,7 +49,9 @@ if(DEMIX_NATIVE)
 endif()
 set_target_properties(demix_lib PROPERTIES OUTPUT_NAME demix)
 target_include_directories(demix_lib PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(demix_lib PUBLIC OpenMP::OpenMP_CXX fmt::fmt demix_warnings)
+target_link_libraries(demix_lib PUBLIC OpenMP::OpenMP_CXX fmt::fmt MPI::MPI_CXX demix_warnings)
+target_link_libraries(demix_lib PRIVATE ${DEMIX_ZOLTAN_LIBRARY})
+target_include_directories(demix_lib SYSTEM PRIVATE ${Zoltan_INCLUDE_DIRS})
 if(DEMIX_TOML_HEADER_ONLY)
   get_target_property(DEMIX_TOML_INCLUDE tomlplusplus::tomlplusplus INTERFACE_INCLUDE_DIRECTORIES)
   target_include_directories(demix_lib SYSTEM PRIVATE ${DEMIX_TOML_INCLUDE})

@@ -17,6 +17,7 @@
 
 #include "demix/core/error.hpp"
 #include "demix/io/atomic_file.hpp"
+#include "demix/parallel/comm.hpp"
 #include "demix/run/paper_study.hpp"
 #include "demix/run/runner.hpp"
 #include "demix/scenario/scenario_doc.hpp"
@@ -187,6 +188,7 @@ int guarded(Command&& command) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  const demix::parallel::Session mpi(argc, argv);  // under mpirun only
   CLI::App app{"demix: discrete element simulation of granular matter"};
   app.require_subcommand(1);
   app.set_version_flag("--version", DEMIX_VERSION_STRING);
@@ -222,6 +224,7 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   }
 
+  if (demix::parallel::rank() != 0) opt.quiet = true;  // rank 0 speaks for the run
   return guarded([&] {
     if (*run_cmd) return run(file, sets, opt);
     if (*validate_cmd && !key_table_docs.empty()) return update_key_tables(key_table_docs);

@@ -225,6 +225,10 @@ class ForceWorkspace {
   std::vector<std::uint32_t> slot;
   void reserve_entries(std::size_t entries);
 
+  /// Which rows' pairs the pass's statistics count (a rank counts the rows
+  /// of the particles it owns, parallel/); null: all.
+  const std::uint8_t* counted_rows = nullptr;
+
  private:
   std::vector<Block> blocks_;
 };

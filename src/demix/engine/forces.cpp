@@ -303,6 +303,7 @@ double add_to_rows(Particles& p, const ContactResults& r, std::size_t n, const s
 /// What one block of rows contributed to the pass's statistics.
 struct BlockStats {
   std::size_t pairs = 0, walls = 0;
+  std::size_t counted_pairs = 0;  ///< the pairs of the counted rows
   double max_rel = 0.0;
 };
 
@@ -313,13 +314,17 @@ struct BlockStats {
 template <class Law>
 BlockStats sum_rows(const Law& law, Particles& p, NeighborSearch& nb, const WallSet& walls,
                     double dt, Block& b, const ReactionColumns& reactions, std::uint32_t* slot,
-                    std::uint32_t i0, std::uint32_t i1) {
+                    const std::uint8_t* counted, std::uint32_t i0, std::uint32_t i1) {
   PairList& pl = nb.pairs;
   WallList& wl = nb.walls;
   const std::uint32_t entries = pl.row_start[p.size()];  // the zero slot
   BlockStats st;
   st.pairs = list_touching_pairs(p, pl, nb.entry_rows().data(), i0, i1, b, slot, entries);
   evaluate_pairs(law, p, st.pairs, dt, b, reactions.from(pl.row_start[i0]));
+  st.counted_pairs = st.pairs;
+  if (counted) st.counted_pairs = std::size_t(std::count_if(
+                   b.pair_i.begin(), b.pair_i.begin() + std::ptrdiff_t(st.pairs),
+                   [&](std::uint32_t i) { return counted[i] != 0; }));
   st.walls = list_wall_contacts(p, wl, walls, i0, i1, b);
   evaluate_walls(law, p, st.walls, dt, b);
   for (std::uint32_t i = i0; i < i1; ++i)
@@ -369,8 +374,9 @@ ForceStats compute(const Law& law, Particles& p, NeighborSearch& nb, const WallS
 #pragma omp for schedule(static)
     for (std::uint32_t blk = 0; blk < blocks; ++blk) {
       const std::uint32_t i0 = blk * kRowsPerBlock, i1 = std::min(n, i0 + kRowsPerBlock);
-      const BlockStats st = sum_rows(law, p, nb, walls, dt, b, reactions, slot, i0, i1);
-      pair_contacts += st.pairs;
+      const BlockStats st =
+          sum_rows(law, p, nb, walls, dt, b, reactions, slot, ws.counted_rows, i0, i1);
+      pair_contacts += st.counted_pairs;
       wall_contacts += st.walls;
       max_rel = std::max(max_rel, st.max_rel);
     }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "demix/engine/flush_denormals.hpp"
 
@@ -16,6 +17,33 @@ Simulation::Simulation(Particles particles, WallSet walls, SimulationConfig conf
   std::visit([this](const auto& integrator) { start_with(integrator); }, integrator_);
 }
 
+Simulation::Simulation(WallSet walls, SimulationConfig config, RankDomain& domain)
+    : walls_(std::move(walls)),
+      config_(std::move(config)),
+      integrator_(make_integrator(config_.integrator, config_.dt)),
+      neighbors_(config_.skin),
+      domain_(&domain) {}
+
+void Simulation::attach(RemoteRanks* ranks) {
+  ranks_ = ranks;
+  dirty_ = ranks != nullptr;
+}
+
+void Simulation::set_clock(const StepClock& c) {
+  steps_ = c.steps;
+  steps_since_origin_ = c.steps_since_origin;
+  time_origin_ = c.time_origin;
+  frozen_ = c.frozen;
+  place_bodies();
+}
+
+void Simulation::sync() const {
+  if (!ranks_ || !stale_) return;
+  stale_ = false;
+  auto& self = const_cast<Simulation&>(*this);
+  ranks_->gather(self.particles_, self.neighbors_);
+}
+
 template <class I>
 void Simulation::start_with(const I& integrator) {
   integrator.prepare(particles_);
@@ -26,6 +54,15 @@ void Simulation::start_with(const I& integrator) {
 }
 
 void Simulation::step() {
+  if (ranks_) {
+    if (std::exchange(dirty_, false)) ranks_->scatter(particles(), neighbors());
+    stats_ = ranks_->step(clock());
+    stale_ = true;
+    ++steps_;
+    ++steps_since_origin_;
+    place_bodies();
+    return;
+  }
   std::visit([this](const auto& integrator) { step_with(integrator); }, integrator_);
 }
 
@@ -35,7 +72,11 @@ void Simulation::step_with(const I& integrator) {
   ++steps_;
   ++steps_since_origin_;
   place_bodies();
-  rebuild_if_needed(moved);
+  if (!domain_) {
+    rebuild_if_needed(moved);
+  } else if (!rebuild_if_needed(domain_->max_over_ranks(moved))) {
+    domain_->refresh_ghosts(particles_);
+  }
   forces_and_correct(integrator);
 }
 
@@ -48,7 +89,7 @@ double Simulation::predict(const I& integrator) {
   const std::size_t chunks = (n + kChunk - 1) / kChunk;
   // The displacement since the last list build is measured in the same
   // pass, while the positions are in cache.
-  double max_d2 = n ? 0.0 : INFINITY;
+  double max_d2 = n || (domain_ && neighbors_.built()) ? 0.0 : INFINITY;
 #pragma omp parallel reduction(max : max_d2)
   {
     const FlushDenormals ftz;
@@ -56,7 +97,8 @@ double Simulation::predict(const I& integrator) {
     for (std::size_t c = 0; c < chunks; ++c) {
       const std::size_t b = c * kChunk, e = std::min(n, b + kChunk);
       integrator.predict(particles_, ParticleRange{b, e});
-      max_d2 = std::max(max_d2, neighbors_.max_displacement2(particles_, b, e));
+      max_d2 = std::max(max_d2, domain_ ? owned_displacement2(b, e)
+                                        : neighbors_.max_displacement2(particles_, b, e));
     }
   }
   return std::sqrt(max_d2);
@@ -85,18 +127,34 @@ void Simulation::place_bodies() {
   walls_.set_time(time(), frozen_);
 }
 
-void Simulation::rebuild_if_needed(double moved) {
-  if (!neighbors_.needs_rebuild(moved, walls_)) return;
+double Simulation::owned_displacement2(std::size_t b, std::size_t e) const {
+  const std::vector<Vec3>& ref = neighbors_.reference_positions();
+  if (!neighbors_.built() || ref.size() != particles_.size()) return INFINITY;
+  const std::vector<std::uint8_t>& owned = domain_->owned();
+  double m2 = 0.0;
+  for (std::size_t i = b; i < e; ++i)
+    if (owned[i]) m2 = std::max(m2, norm2(particles_.x[i] - ref[i]));
+  return m2;
+}
+
+bool Simulation::rebuild_if_needed(double moved) {
+  if (!neighbors_.needs_rebuild(moved, walls_)) return false;
   // The force pass's buffers are rebuilt after the lists: freed first, so
   // that the peaks of memory of the two do not add.
   workspace_.release();
-  neighbors_.rebuild(particles_, walls_);
+  if (domain_)
+    domain_->rebuild(particles_, neighbors_, walls_);
+  else
+    neighbors_.rebuild(particles_, walls_);
+  return true;
 }
 
 template <class C>
 void Simulation::forces_and_correct(const C& corrector) {
+  workspace_.counted_rows = domain_ ? domain_->owned().data() : nullptr;
   stats_ = compute_forces(config_.law, particles_, neighbors_, walls_, config_.gravity, config_.dt,
                           workspace_, corrector);
+  if (domain_) stats_ = domain_->sum_over_ranks(stats_);
 }
 
 Simulation::Memory Simulation::memory() {
@@ -104,6 +162,7 @@ Simulation::Memory Simulation::memory() {
 }
 
 double Simulation::mean_relative_overlap() const {
+  sync();
   const Particles& p = particles_;
   const PairList& pl = neighbors_.pairs;
   const WallList& wl = neighbors_.walls;

@@ -12,6 +12,7 @@
 #include <cstdint>
 
 #include "demix/contact/laws.hpp"
+#include "demix/engine/domain.hpp"
 #include "demix/engine/forces.hpp"
 #include "demix/geometry/walls.hpp"
 #include "demix/integrate/integrators.hpp"
@@ -32,6 +33,18 @@ class Simulation {
  public:
   /// Takes the particles at time 0 and evaluates the initial forces.
   Simulation(Particles particles, WallSet walls, SimulationConfig config);
+  /// One rank's share (parallel/): empty until its state is scattered to it
+  /// (particles and lists set directly); each step asks `domain`.
+  Simulation(WallSet walls, SimulationConfig config, RankDomain& domain);
+
+  /// From now on the ranks step this (rank 0's whole) system; its state is
+  /// scattered to them before the next step, gathered back when read.
+  void attach(RemoteRanks* ranks);
+  /// The state was replaced (a checkpoint restored): scattered again.
+  void state_replaced() { dirty_ = true; }
+  /// Sets the clock (a share, before each step).
+  void set_clock(const StepClock& c);
+  StepClock clock() const { return {steps_, steps_since_origin_, time_origin_, frozen_}; }
 
   /// Advances by one time step.
   void step();
@@ -47,11 +60,11 @@ class Simulation {
   void freeze_bodies(bool frozen);
   bool bodies_frozen() const { return frozen_; }
 
-  const Particles& particles() const { return particles_; }
-  Particles& particles() { return particles_; }
+  const Particles& particles() const { return sync(), particles_; }
+  Particles& particles() { return sync(), particles_; }
   const WallSet& walls() const { return walls_; }
-  const NeighborSearch& neighbors() const { return neighbors_; }
-  NeighborSearch& neighbors() { return neighbors_; }
+  const NeighborSearch& neighbors() const { return sync(), neighbors_; }
+  NeighborSearch& neighbors() { return sync(), neighbors_; }
   const SimulationConfig& config() const { return config_; }
   /// Bytes held by the particles, the lists and the force pass's buffers.
   struct Memory {
@@ -89,7 +102,12 @@ class Simulation {
   void place_bodies();
   /// Rebuilds the lists if a particle that moved `moved` (m), or a body,
   /// may have left them.
-  void rebuild_if_needed(double moved);
+  /// Returns whether it rebuilt.
+  bool rebuild_if_needed(double moved);
+  /// The largest squared displacement of the owned particles of [b, e) (a share).
+  double owned_displacement2(std::size_t b, std::size_t e) const;
+  /// With ranks attached: the whole state gathered from them if they stepped.
+  void sync() const;
   /// The forces, with the corrector fused into the force pass.
   template <class C>
   void forces_and_correct(const C& corrector);
@@ -105,6 +123,10 @@ class Simulation {
   double time_origin_ = 0.0;
   std::uint64_t steps_since_origin_ = 0;
   bool frozen_ = false;
+  RankDomain* domain_ = nullptr;  ///< a share's decomposition
+  RemoteRanks* ranks_ = nullptr;  ///< rank 0's link to the ranks that step it
+  bool dirty_ = false;            ///< to scatter before the next step
+  mutable bool stale_ = false;    ///< the ranks stepped since the last gather
 };
 
 }  // namespace demix

@@ -30,13 +30,17 @@ struct NeighborSearch::Grid {
       lo = {std::min(lo.x, x.x), std::min(lo.y, x.y), std::min(lo.z, x.z)};
       hi = {std::max(hi.x, x.x), std::max(hi.y, x.y), std::max(hi.z, x.z)};
     }
+    return over(lo, hi, p.size(), cell_size);
+  }
+  /// Cells of at least cell_size (m) over the box [lo, hi] of n particles.
+  static Grid over(const Vec3& lo, const Vec3& hi, std::size_t n, double cell_size) {
     // Keep the number of cells O(N) even if a particle flies far away.
-    const double max_cells = 8.0 * static_cast<double>(p.size()) + 64.0;
+    const double max_cells = 8.0 * static_cast<double>(n) + 64.0;
     Grid g;
     g.lo = lo;
     for (;;) {
-      const auto n = [&](double extent) { return static_cast<int>(extent / cell_size) + 1; };
-      g.nx = n(hi.x - lo.x), g.ny = n(hi.y - lo.y), g.nz = n(hi.z - lo.z);
+      const auto cells = [&](double extent) { return static_cast<int>(extent / cell_size) + 1; };
+      g.nx = cells(hi.x - lo.x), g.ny = cells(hi.y - lo.y), g.nz = cells(hi.z - lo.z);
       if (double(g.nx) * g.ny * g.nz <= max_cells) break;
       cell_size *= 1.5;
     }
@@ -138,10 +142,14 @@ std::pair<std::uint32_t, std::uint32_t> share(std::uint32_t n, int t, int thread
 
 }  // namespace
 
-void NeighborSearch::rebuild(Particles& p, const WallSet& wall_set) {
+void NeighborSearch::rebuild(Particles& p, const WallSet& wall_set, RankShare* share) {
   ++rebuilds_;
-  const bool carry = keep_old_lists(p.size());
+  share_ = share;
+  const bool carry = keep_old_lists(p.size()) || share;
+  if (share) share->owned_sorted.clear();
   if (p.size() == 0) {
+    share_ = nullptr;
+    cell_of_.clear();
     pairs = {};
     walls = {};
     pairs.row_start.assign(1, 0);
@@ -160,6 +168,17 @@ void NeighborSearch::rebuild(Particles& p, const WallSet& wall_set) {
     l = {};
   index_entry_rows();
   remember_reference(p, wall_set);
+  share_ = nullptr;
+}
+
+void NeighborSearch::adopt(PairList pair_list, WallList wall_list, std::vector<Vec3> x_ref,
+                           std::vector<Vec3> body_ref, std::uint64_t rebuilds) {
+  pairs = std::move(pair_list);
+  walls = std::move(wall_list);
+  build_transpose();
+  fill_ = {};
+  rebuilds_ = rebuilds;
+  set_reference(std::move(x_ref), std::move(body_ref));
 }
 
 bool NeighborSearch::keep_old_lists(std::size_t n) {
@@ -177,9 +196,12 @@ bool NeighborSearch::keep_old_lists(std::size_t n) {
 
 NeighborSearch::Grid NeighborSearch::sort_by_cell(Particles& p) {
   const std::uint32_t n = static_cast<std::uint32_t>(p.size());
-  const double r_max = *std::max_element(p.radius.begin(), p.radius.end());
-  const Grid grid = Grid::over(p, 2.0 * r_max + skin_);
-  // A counting sort, stable: deterministic.
+  const Grid grid =
+      share_ ? Grid::over(share_->lo, share_->hi, share_->particles, 2.0 * share_->r_max + skin_)
+             : Grid::over(p, 2.0 * *std::max_element(p.radius.begin(), p.radius.end()) + skin_);
+  // A counting sort, then each cell by id: the order depends on the
+  // positions and ids only, not on the order before, so that a rank's
+  // particles are in the order a serial run gives them.
   cell_of_.resize(n);
   cell_start_.assign(grid.cells() + 1, 0);
   for (std::uint32_t i = 0; i < n; ++i) {
@@ -191,7 +213,16 @@ NeighborSearch::Grid NeighborSearch::sort_by_cell(Particles& p) {
   fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
   for (std::uint32_t i = 0; i < n; ++i)
     order_[fill_[cell_of_[i]]++] = i;
+  for (std::size_t c = 0; c < grid.cells(); ++c)
+    if (cell_start_[c + 1] - cell_start_[c] > 1)
+      std::sort(order_.begin() + cell_start_[c], order_.begin() + cell_start_[c + 1],
+                [&](std::uint32_t a, std::uint32_t b) { return p.id[a] < p.id[b]; });
   p.permute(order_, scratch_);
+  if (share_) {
+    share_->owned_sorted.resize(n);
+    for (std::uint32_t k = 0; k < n; ++k)
+      share_->owned_sorted[k] = share_->owned[order_[k]];
+  }
   scratch_ = {};  // memory: only while permuting
   // Cells in the new order (a cell is a function of the position, which moved
   // with its particle).
@@ -249,10 +280,13 @@ void NeighborSearch::count_rows(const Particles& p, const WallSet& wall_set, con
   mine.clear();
   for (std::uint32_t i = b; i < e; ++i) {
     const std::size_t before = mine.size();
-    for_each_candidate(p, grid, i, [&](std::uint32_t j) { mine.push_back(j); });
+    for_each_candidate(p, grid, i, [&](std::uint32_t j) {
+      if (listed(i, j)) mine.push_back(j);
+    });
     pairs.row_start[i + 1] = std::uint32_t(mine.size() - before);
     std::uint32_t w = 0;
-    for (std::uint32_t el = 0; el < wall_set.size(); ++el)
+    const bool wall_row = !share_ || share_->owned_sorted[i];
+    for (std::uint32_t el = 0; el < wall_set.size() && wall_row; ++el)
       w += wall_set.closest(el, p.x[i]).distance < p.radius[i] + skin_;
     walls.row_start[i + 1] = w;
   }
@@ -273,16 +307,18 @@ void NeighborSearch::fill_rows(const Particles& p, const WallSet& wall_set, bool
   std::copy(mine.begin(), mine.end(), pairs.partner.begin() + pairs.row_start[b]);
   for (std::uint32_t i = b; i < e; ++i) {
     for (std::uint32_t k = pairs.row_start[i]; k < pairs.row_start[i + 1]; ++k)
-      pairs.spring[k] = carry ? old_pair_spring(old_.pair_row, old_.partner, old_.pair_spring,
-                                                order_[i], order_[pairs.partner[k]])
-                              : Vec3{};
+      pairs.spring[k] = share_  ? share_->pair_spring(p.id[i], p.id[pairs.partner[k]])
+                        : carry ? old_pair_spring(old_.pair_row, old_.partner, old_.pair_spring,
+                                                  order_[i], order_[pairs.partner[k]])
+                                : Vec3{};
     std::uint32_t k = walls.row_start[i];
-    for (std::uint32_t el = 0; el < wall_set.size(); ++el) {
+    for (std::uint32_t el = 0; el < wall_set.size() && k < walls.row_start[i + 1]; ++el) {
       if (wall_set.closest(el, p.x[i]).distance >= p.radius[i] + skin_) continue;
       walls.element[k] = el;
       walls.spring[k++] =
-          carry ? old_wall_spring(old_.wall_row, old_.element, old_.wall_spring, order_[i], el)
-                : Vec3{};
+          share_  ? share_->wall_spring(p.id[i], el)
+          : carry ? old_wall_spring(old_.wall_row, old_.element, old_.wall_spring, order_[i], el)
+                  : Vec3{};
     }
   }
 }

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "demix/geometry/walls.hpp"
@@ -49,6 +50,25 @@ struct WallList {
   std::size_t entries() const { return element.size(); }
 };
 
+/// A rebuild over one rank's share of the particles (parallel/): the rank
+/// holds the particles it owns and copies (ghosts) of those near its
+/// subdomain. The cells are those of the whole system, so that the order
+/// of the particles (by cell, then id) is a subsequence of a serial run's.
+struct RankShare {
+  Vec3 lo, hi;                ///< bounding box of all ranks' particles, m
+  std::size_t particles = 0;  ///< over all ranks
+  double r_max = 0.0;         ///< largest radius over all ranks, m
+  /// In: by index before the rebuild, whether the rank owns the particle.
+  /// Pairs of two ghosts are not listed and ghosts get no wall rows.
+  std::vector<std::uint8_t> owned;
+  /// The tangential spring of the pair (id a, id b) seen from a, and of
+  /// (id, wall element): carried from the owners' contacts, zero if none.
+  std::function<Vec3(std::int64_t, std::int64_t)> pair_spring;
+  std::function<Vec3(std::int64_t, std::uint32_t)> wall_spring;
+  /// Out: owned in the new order.
+  std::vector<std::uint8_t> owned_sorted;
+};
+
 class NeighborSearch {
  public:
   explicit NeighborSearch(double skin = 1e-3) : skin_(skin) {}
@@ -74,7 +94,17 @@ class NeighborSearch {
   /// of contacts that persist: the old lists kept aside, the particles
   /// sorted, the rows built (each thread the rows it will evaluate), the
   /// transpose, the reference state of the rebuild criterion.
-  void rebuild(Particles& p, const WallSet& wall_set);
+  /// With a share (parallel/), the cells are the whole system's and the
+  /// springs come from the share, not from the old lists.
+  void rebuild(Particles& p, const WallSet& wall_set, RankShare* share = nullptr);
+
+  /// Takes lists (rows only; the transpose and the rows of the entries are
+  /// derived here) and their reference state, as of a rebuild.
+  void adopt(PairList pair_list, WallList wall_list, std::vector<Vec3> x_ref,
+             std::vector<Vec3> body_ref, std::uint64_t rebuilds);
+
+  /// The cell of each particle at the last rebuild (in the particles' order).
+  const std::vector<std::uint32_t>& cells() const { return cell_of_; }
 
   PairList pairs;
   WallList walls;
@@ -108,8 +138,13 @@ class NeighborSearch {
   /// Swaps the lists into old_; true if their springs can be carried over
   /// (a previous build of n particles).
   bool keep_old_lists(std::size_t n);
-  /// Sorts the particles by cell (p.permute) and indexes the cells.
+  /// Sorts the particles by cell, then id (p.permute), and indexes the cells.
   Grid sort_by_cell(Particles& p);
+  /// Whether pair (i, j), in the new order, is listed (a share lists no pair
+  /// of two ghosts).
+  bool listed(std::uint32_t i, std::uint32_t j) const {
+    return !share_ || share_->owned_sorted[i] || share_->owned_sorted[j];
+  }
   /// The pair and wall rows: each thread counts and lists its share of rows
   /// (count_rows), the offsets are summed (size_lists), then each fills its
   /// rows with their springs (fill_rows).
@@ -128,6 +163,7 @@ class NeighborSearch {
   void remember_reference(const Particles& p, const WallSet& wall_set);
 
   double skin_;
+  RankShare* share_ = nullptr;  ///< during a rebuild with a share
   bool built_ = false;
   std::uint64_t rebuilds_ = 0;
   void index_entry_rows();

@@ -19,6 +19,8 @@
 #include "demix/io/particle_csv.hpp"
 #include "demix/io/progress.hpp"
 #include "demix/io/vtk.hpp"
+#include "demix/parallel/comm.hpp"
+#include "demix/parallel/ranks.hpp"
 #include "demix/run/blow_up.hpp"
 #include "demix/run/checkpoint.hpp"
 #include "demix/run/stop_signal.hpp"
@@ -101,6 +103,11 @@ class Run {
   void create_folder();
   /// A resumed run: the state of the checkpoint, the outputs it had written.
   void restore(Checkpoint&& c);
+  /// Under mpirun: the ranks step the run's state from now on.
+  void attach(parallel::Ranks& ranks) {
+    ranks_ = &ranks;
+    sim_.attach(&ranks);
+  }
 
   Phase phase() const { return prog_.phase; }
   /// The preparation: the bed settles with the bodies at rest, then the
@@ -149,6 +156,7 @@ class Run {
   Progress progress_{false, "", 0.0};
   std::uint64_t first_step_ = 0;     ///< of this session in the phase
   std::optional<Phase> resumed_in_;  ///< the phase a checkpoint resumes, until it runs
+  parallel::Ranks* ranks_ = nullptr;  ///< under mpirun
 };
 
 std::optional<PaperAnalysis> make_analysis(const Scenario& sc, const Derived& d,
@@ -193,6 +201,7 @@ void Run::restore(Checkpoint&& c) {
         "was its particle file changed?",
         checkpoints_.path()));
   restore_simulation(sim_, std::move(c.simulation), checkpoints_.path());
+  sim_.state_replaced();
   prog_ = c.progress;
   wall_.before = prog_.wall_seconds;
   resumed_in_ = prog_.phase;
@@ -405,11 +414,25 @@ void Run::stopped(int sig) const {
                  stop_exit_code(sig));
 }
 
+constexpr double kRebalanceAbove = 1.2;
+
 /// The run, fresh or resumed from a checkpoint: set up, then the same phases.
 Json run(const Scenario& sc, const RunOptions& opt, Checkpoint* resume) {
   const StopSignalScope signals;  // SIGINT, SIGTERM: stop at the next step, saved
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
-  Run r(sc, opt, prepare(sc));  // what validate checks, too
+  Prepared prepared = prepare(sc);  // what validate checks, too
+  // Under mpirun every rank steps its share; rank 0 runs the run over the
+  // whole system, the others follow its commands.
+  std::optional<parallel::Ranks> ranks;
+  if (parallel::active()) {
+    ranks.emplace(make_walls(sc), make_config(sc, prepared.derived), kRebalanceAbove);
+    if (parallel::rank() != 0) {
+      ranks->serve();
+      return Json::object();
+    }
+  }
+  Run r(sc, opt, std::move(prepared));
+  if (ranks) r.attach(*ranks);
   if (resume)
     r.restore(std::move(*resume));
   else

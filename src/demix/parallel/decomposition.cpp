@@ -1,0 +1,111 @@
+#include "demix/parallel/decomposition.hpp"
+
+#include <zoltan.h>
+
+#include <stdexcept>
+#include <string>
+
+namespace demix::parallel {
+
+namespace {
+
+// Zoltan's query functions: the points of the process, as objects with one
+// id entry (their index) and three coordinates.
+int count_points(void* data, int* err) {
+  *err = ZOLTAN_OK;
+  return int(static_cast<const std::vector<Vec3>*>(data)->size());
+}
+
+void list_points(void* data, int, int, ZOLTAN_ID_PTR gids, ZOLTAN_ID_PTR lids, int, float*,
+                 int* err) {
+  const auto& pts = *static_cast<const std::vector<Vec3>*>(data);
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    gids[i] = lids[i] = ZOLTAN_ID_TYPE(i);
+  *err = ZOLTAN_OK;
+}
+
+int dimensions(void*, int* err) {
+  *err = ZOLTAN_OK;
+  return 3;
+}
+
+void coordinates(void* data, int, int, int n, ZOLTAN_ID_PTR, ZOLTAN_ID_PTR lids, int, double* xyz,
+                 int* err) {
+  const auto& pts = *static_cast<const std::vector<Vec3>*>(data);
+  for (int k = 0; k < n; ++k) {
+    const Vec3& p = pts[lids[k]];
+    xyz[3 * k] = p.x, xyz[3 * k + 1] = p.y, xyz[3 * k + 2] = p.z;
+  }
+  *err = ZOLTAN_OK;
+}
+
+void check(int rc, const char* what) {
+  if (rc != ZOLTAN_OK && rc != ZOLTAN_WARN)
+    throw std::runtime_error(std::string("Zoltan: ") + what + " failed");
+}
+
+}  // namespace
+
+Decomposition::Decomposition(MPI_Comm comm, int parts) : parts_(parts) {
+  static const bool initialised = [] {
+    float version = 0;
+    check(Zoltan_Initialize(0, nullptr, &version), "initialisation");
+    return true;
+  }();
+  (void)initialised;
+  zz_ = Zoltan_Create(comm);
+  if (!zz_) throw std::runtime_error("Zoltan: cannot create a partitioner");
+  Zoltan_Set_Param(zz_, "DEBUG_LEVEL", "0");
+  Zoltan_Set_Param(zz_, "LB_METHOD", "RCB");
+  Zoltan_Set_Param(zz_, "LB_APPROACH", "PARTITION");
+  Zoltan_Set_Param(zz_, "NUM_GID_ENTRIES", "1");
+  Zoltan_Set_Param(zz_, "NUM_LID_ENTRIES", "1");
+  Zoltan_Set_Param(zz_, "OBJ_WEIGHT_DIM", "0");
+  Zoltan_Set_Param(zz_, "RETURN_LISTS", "NONE");
+  Zoltan_Set_Param(zz_, "KEEP_CUTS", "1");
+  Zoltan_Set_Param(zz_, "RCB_OUTPUT_LEVEL", "0");
+  Zoltan_Set_Param(zz_, "NUM_GLOBAL_PARTS", std::to_string(parts).c_str());
+  procs_.resize(std::size_t(parts) + 1);
+  found_.resize(std::size_t(parts) + 1);
+}
+
+Decomposition::~Decomposition() {
+  Zoltan_Destroy(&zz_);
+}
+
+void Decomposition::balance(const std::vector<Vec3>& points) {
+  void* data = const_cast<std::vector<Vec3>*>(&points);
+  Zoltan_Set_Num_Obj_Fn(zz_, count_points, data);
+  Zoltan_Set_Obj_List_Fn(zz_, list_points, data);
+  Zoltan_Set_Num_Geom_Fn(zz_, dimensions, data);
+  Zoltan_Set_Geom_Multi_Fn(zz_, coordinates, data);
+  int changes = 0, gid_entries = 0, lid_entries = 0, imports = 0, exports = 0;
+  ZOLTAN_ID_PTR import_gids = nullptr, import_lids = nullptr, export_gids = nullptr,
+                export_lids = nullptr;
+  int *import_procs = nullptr, *import_parts = nullptr, *export_procs = nullptr,
+      *export_parts = nullptr;
+  check(Zoltan_LB_Partition(zz_, &changes, &gid_entries, &lid_entries, &imports, &import_gids,
+                            &import_lids, &import_procs, &import_parts, &exports, &export_gids,
+                            &export_lids, &export_procs, &export_parts),
+        "RCB partitioning");
+  Zoltan_LB_Free_Part(&import_gids, &import_lids, &import_procs, &import_parts);
+  Zoltan_LB_Free_Part(&export_gids, &export_lids, &export_procs, &export_parts);
+}
+
+int Decomposition::owner(const Vec3& x) const {
+  double c[3] = {x.x, x.y, x.z};
+  int proc = 0, part = 0;
+  check(Zoltan_LB_Point_PP_Assign(zz_, c, &proc, &part), "point assignment");
+  return part;
+}
+
+void Decomposition::near(const Vec3& x, double reach, std::vector<int>& out) const {
+  int nprocs = 0, nparts = 0;
+  check(Zoltan_LB_Box_PP_Assign(zz_, x.x - reach, x.y - reach, x.z - reach, x.x + reach,
+                                x.y + reach, x.z + reach, procs_.data(), &nprocs, found_.data(),
+                                &nparts),
+        "box assignment");
+  out.assign(found_.begin(), found_.begin() + nparts);
+}
+
+}  // namespace demix::parallel

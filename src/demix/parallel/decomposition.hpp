@@ -1,0 +1,43 @@
+// The decomposition of space into subdomains, one per rank: Zoltan's
+// recursive coordinate bisection (RCB) over the particles' positions, so
+// that each subdomain holds about as many particles whatever part of the box
+// the material fills. Subdomains are boxes (the cuts are planes); a point
+// belongs to exactly one.
+#pragma once
+
+#include <mpi.h>
+
+#include <vector>
+
+#include "demix/core/vec3.hpp"
+
+struct Zoltan_Struct;
+
+namespace demix::parallel {
+
+class Decomposition {
+ public:
+  /// `parts` subdomains over the processes of comm (all call balance()).
+  Decomposition(MPI_Comm comm, int parts);
+  ~Decomposition();
+  Decomposition(const Decomposition&) = delete;
+  Decomposition& operator=(const Decomposition&) = delete;
+
+  /// New cuts that balance the number of points (each process passes its
+  /// own; collective).
+  void balance(const std::vector<Vec3>& points);
+  /// The subdomain (rank) holding x.
+  int owner(const Vec3& x) const;
+  /// The subdomains within `reach` (m) of x along each axis (the box of
+  /// half-width reach around x), its own included; into `out`.
+  void near(const Vec3& x, double reach, std::vector<int>& out) const;
+  int parts() const { return parts_; }
+
+ private:
+  Zoltan_Struct* zz_ = nullptr;
+  int parts_;
+  const std::vector<Vec3>* points_ = nullptr;  ///< during balance()
+  mutable std::vector<int> procs_, found_;
+};
+
+}  // namespace demix::parallel

@@ -1,0 +1,264 @@
+#include "demix/parallel/share.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <string_view>
+#include <type_traits>
+#include <unordered_map>
+
+namespace demix::parallel {
+
+namespace {
+
+bool is_derivative(std::string_view field) {
+  return field.starts_with("x_d") || field.starts_with("w_d");
+}
+
+/// Every field of particle i (the Gear derivatives only with Gear-6).
+void put_particle(Packer& out, Particles& p, std::size_t i, bool gear) {
+  p.for_each_field([&](std::string_view name, auto& f) {
+    if (gear || !is_derivative(name)) out.put(f[i]);
+  });
+}
+
+void get_particle(Unpacker& in, Particles& p, bool gear) {
+  p.for_each_field([&](std::string_view name, auto& f) {
+    using T = typename std::decay_t<decltype(f)>::value_type;
+    if (gear || !is_derivative(name)) f.push_back(in.get<T>());
+  });
+}
+
+bool nonzero(const Vec3& v) {
+  return v.x != 0.0 || v.y != 0.0 || v.z != 0.0;
+}
+
+/// A pair of global ids, the lower first.
+struct PairKey {
+  std::int64_t lo, hi;
+  bool operator==(const PairKey&) const = default;
+};
+struct PairHash {
+  std::size_t operator()(const PairKey& k) const {
+    return std::hash<std::int64_t>()(k.lo * 0x9E3779B97F4A7C15LL ^ k.hi);
+  }
+};
+using PairSprings = std::unordered_map<PairKey, Vec3, PairHash>;
+
+/// The springs of owned particle i's contacts, each as (lower id, higher id,
+/// spring seen from the lower id), then its wall contacts' (element, spring).
+void put_springs(Packer& out, const Particles& p, const NeighborSearch& nb, std::uint32_t i) {
+  const PairList& pl = nb.pairs;
+  const auto& rows = nb.entry_rows();
+  std::uint32_t count = 0;
+  const auto each = [&](auto&& f) {
+    for (std::uint32_t e = pl.row_start[i]; e < pl.row_start[i + 1]; ++e)
+      f(i, pl.partner[e], pl.spring[e]);
+    for (std::uint32_t c = pl.col_start[i]; c < pl.col_start[i + 1]; ++c) {
+      const std::uint32_t e = pl.col_entry[c];
+      f(rows[e], i, pl.spring[e]);
+    }
+  };
+  each([&](std::uint32_t, std::uint32_t, const Vec3& s) { count += nonzero(s); });
+  out.put(count);
+  each([&](std::uint32_t a, std::uint32_t b, const Vec3& s) {
+    if (!nonzero(s)) return;
+    const bool a_low = p.id[a] < p.id[b];
+    out.put(PairKey{std::min(p.id[a], p.id[b]), std::max(p.id[a], p.id[b])});
+    out.put(a_low ? s : -s);
+  });
+  const WallList& wl = nb.walls;
+  count = 0;
+  for (std::uint32_t e = wl.row_start[i]; e < wl.row_start[i + 1]; ++e)
+    count += nonzero(wl.spring[e]);
+  out.put(count);
+  for (std::uint32_t e = wl.row_start[i]; e < wl.row_start[i + 1]; ++e)
+    if (nonzero(wl.spring[e])) out.put(wl.element[e]), out.put(wl.spring[e]);
+}
+
+}  // namespace
+
+Share::Share(MPI_Comm comm, double skin, bool gear, double rebalance_above)
+    : comm_(comm),
+      skin_(skin),
+      gear_(gear),
+      rebalance_above_(rebalance_above),
+      dec_(comm, [&] {
+        int n = 1;
+        MPI_Comm_size(comm, &n);
+        return n;
+      }()) {
+  MPI_Comm_rank(comm_, &me_);
+  MPI_Comm_size(comm_, &size_);
+}
+
+double Share::max_over_ranks(double value) {
+  max_all(&value, 1, comm_);
+  return value;
+}
+
+ForceStats Share::sum_over_ranks(const ForceStats& mine) {
+  std::uint64_t counts[2] = {mine.pair_contacts, mine.wall_contacts};
+  sum_all(counts, 2, comm_);
+  ForceStats all;
+  all.pair_contacts = counts[0];
+  all.wall_contacts = counts[1];
+  all.max_relative_overlap = max_over_ranks(mine.max_relative_overlap);
+  return all;
+}
+
+std::size_t Share::owned_count() const {
+  return std::size_t(std::count(owned_.begin(), owned_.end(), std::uint8_t(1)));
+}
+
+void Share::check_balance(const Particles& p) {
+  std::uint64_t n = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    n += owned_[i];
+  double most = double(n);
+  max_all(&most, 1, comm_);
+  const double mean = double(n_global_) / double(size_);
+  const double ratio = mean > 0.0 ? most / mean : 1.0;
+  imbalance_.add(ratio);
+  if (!(ratio > rebalance_above_)) return;
+  std::vector<Vec3> mine;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (owned_[i]) mine.push_back(p.x[i]);
+  dec_.balance(mine);
+  ++imbalance_.rebalances;
+}
+
+void Share::rebuild(Particles& p, NeighborSearch& nb, const WallSet& walls) {
+  check_balance(p);
+  // Migration: each owned particle, with its springs, to the rank that owns
+  // its position now (directly, however many boundaries it crossed).
+  std::vector<Bytes> to(static_cast<std::size_t>(size_));
+  for (std::uint32_t i = 0; i < p.size(); ++i) {
+    if (!owned_[i]) continue;
+    Packer out(to[std::size_t(dec_.owner(p.x[i]))]);
+    put_particle(out, p, i, gear_);
+    put_springs(out, p, nb, i);
+  }
+  Particles local;
+  PairSprings pair_springs;
+  std::unordered_map<PairKey, Vec3, PairHash> wall_springs;  // (id, element)
+  for (const Bytes& b : all_to_all(to, comm_)) {
+    Unpacker in(b);
+    while (!in.done()) {
+      get_particle(in, local, gear_);
+      for (auto k = in.get<std::uint32_t>(); k > 0; --k) {
+        const auto key = in.get<PairKey>();
+        pair_springs[key] = in.get<Vec3>();
+      }
+      for (auto k = in.get<std::uint32_t>(); k > 0; --k) {
+        const auto el = in.get<std::uint32_t>();
+        wall_springs[PairKey{local.id.back(), el}] = in.get<Vec3>();
+      }
+    }
+  }
+  // Ghosts: copies of the owned particles to every rank within the cutoff.
+  const std::size_t n_owned = local.size();
+  for (auto& b : to)
+    b.clear();
+  std::vector<int> near;
+  double box[6] = {-INFINITY, -INFINITY, -INFINITY, -INFINITY, -INFINITY, -INFINITY};
+  for (std::uint32_t i = 0; i < n_owned; ++i) {
+    const Vec3& x = local.x[i];
+    box[0] = std::max(box[0], -x.x), box[1] = std::max(box[1], -x.y);
+    box[2] = std::max(box[2], -x.z), box[3] = std::max(box[3], x.x);
+    box[4] = std::max(box[4], x.y), box[5] = std::max(box[5], x.z);
+    dec_.near(x, cutoff(), near);
+    for (int r : near) {
+      if (r == me_) continue;
+      Packer out(to[std::size_t(r)]);
+      put_particle(out, local, i, gear_);
+    }
+  }
+  for (const Bytes& b : all_to_all(to, comm_)) {
+    Unpacker in(b);
+    while (!in.done())
+      get_particle(in, local, gear_);
+  }
+  max_all(box, 6, comm_);
+  RankShare share;
+  share.lo = {-box[0], -box[1], -box[2]};
+  share.hi = {box[3], box[4], box[5]};
+  share.particles = n_global_;
+  share.r_max = r_max_;
+  share.owned.assign(local.size(), 0);
+  std::fill(share.owned.begin(), share.owned.begin() + std::ptrdiff_t(n_owned), 1);
+  share.pair_spring = [&](std::int64_t a, std::int64_t b) {
+    const auto it = pair_springs.find(PairKey{std::min(a, b), std::max(a, b)});
+    if (it == pair_springs.end()) return Vec3{};
+    return a < b ? it->second : -it->second;
+  };
+  share.wall_spring = [&](std::int64_t id, std::uint32_t el) {
+    const auto it = wall_springs.find(PairKey{id, el});
+    return it == wall_springs.end() ? Vec3{} : it->second;
+  };
+  nb.rebuild(local, walls, &share);
+  owned_ = std::move(share.owned_sorted);
+  key_.assign(nb.cells().begin(), nb.cells().end());
+  p = std::move(local);
+  plan_links(p, nb);
+}
+
+void Share::plan_links(const Particles& p, const NeighborSearch& nb) {
+  const std::vector<Vec3>& x = nb.reference_positions();
+  std::vector<std::vector<std::uint32_t>> send(static_cast<std::size_t>(size_)), recv(static_cast<std::size_t>(size_));
+  std::vector<int> near;
+  for (std::uint32_t i = 0; i < p.size(); ++i) {
+    if (!owned_[i]) {
+      recv[std::size_t(dec_.owner(x[i]))].push_back(i);
+      continue;
+    }
+    dec_.near(x[i], cutoff(), near);
+    for (int r : near)
+      if (r != me_) send[std::size_t(r)].push_back(i);
+  }
+  links_.clear();
+  const auto by_id = [&](std::uint32_t a, std::uint32_t b) { return p.id[a] < p.id[b]; };
+  for (int r = 0; r < size_; ++r) {
+    auto& s = send[std::size_t(r)];
+    auto& v = recv[std::size_t(r)];
+    if (s.empty() && v.empty()) continue;
+    std::sort(s.begin(), s.end(), by_id);
+    std::sort(v.begin(), v.end(), by_id);
+    Link l;
+    l.rank = r;
+    l.send = std::move(s);
+    l.recv = std::move(v);
+    l.out.resize(9 * l.send.size());
+    l.in.resize(9 * l.recv.size());
+    links_.push_back(std::move(l));
+  }
+}
+
+void Share::refresh_ghosts(Particles& p) {
+  std::vector<MPI_Request> req;
+  req.reserve(2 * links_.size());
+  constexpr int kTag = 17;
+  for (Link& l : links_) {
+    if (l.recv.empty()) continue;
+    req.emplace_back();
+    MPI_Irecv(l.in.data(), int(l.in.size()), MPI_DOUBLE, l.rank, kTag, comm_, &req.back());
+  }
+  for (Link& l : links_) {
+    if (l.send.empty()) continue;
+    double* o = l.out.data();
+    for (std::uint32_t i : l.send)
+      for (const Vec3* v : {&p.x[i], &p.v[i], &p.w[i]})
+        *o++ = v->x, *o++ = v->y, *o++ = v->z;
+    req.emplace_back();
+    MPI_Isend(l.out.data(), int(l.out.size()), MPI_DOUBLE, l.rank, kTag, comm_, &req.back());
+  }
+  MPI_Waitall(int(req.size()), req.data(), MPI_STATUSES_IGNORE);
+  for (Link& l : links_) {
+    const double* in = l.in.data();
+    for (std::uint32_t i : l.recv)
+      for (Vec3* v : {&p.x[i], &p.v[i], &p.w[i]})
+        v->x = in[0], v->y = in[1], v->z = in[2], in += 3;
+  }
+}
+
+}  // namespace demix::parallel
