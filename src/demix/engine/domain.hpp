@@ -19,15 +19,15 @@ namespace demix {
 class RankDomain {
  public:
   virtual ~RankDomain() = default;
-  /// The largest value over the ranks (the rebuild decision).
-  virtual double max_over_ranks(double value) = 0;
+  /// The ghosts' predicted positions and velocities, from their owners;
+  /// returns the largest `moved` over the ranks (the rebuild decision). If
+  /// the lists are then rebuilt, the ghosts are made anew.
+  virtual double refresh_ghosts(Particles& p, double moved) = 0;
   /// Migration, ghosts and the lists at a rebuild; `p` becomes the new share.
   virtual void rebuild(Particles& p, NeighborSearch& nb, const WallSet& walls) = 0;
-  /// The ghosts' predicted positions and velocities, from their owners.
-  virtual void refresh_ghosts(Particles& p) = 0;
   /// Whether the rank owns local particle i.
   virtual const std::vector<std::uint8_t>& owned() const = 0;
-  /// The statistics over all ranks.
+  /// The statistics over all ranks (on rank 0; the others keep their own).
   virtual ForceStats sum_over_ranks(const ForceStats& mine) = 0;
 };
 

@@ -322,9 +322,10 @@ BlockStats sum_rows(const Law& law, Particles& p, NeighborSearch& nb, const Wall
   st.pairs = list_touching_pairs(p, pl, nb.entry_rows().data(), i0, i1, b, slot, entries);
   evaluate_pairs(law, p, st.pairs, dt, b, reactions.from(pl.row_start[i0]));
   st.counted_pairs = st.pairs;
-  if (counted) st.counted_pairs = std::size_t(std::count_if(
-                   b.pair_i.begin(), b.pair_i.begin() + std::ptrdiff_t(st.pairs),
-                   [&](std::uint32_t i) { return counted[i] != 0; }));
+  if (counted)
+    st.counted_pairs =
+        std::size_t(std::count_if(b.pair_i.begin(), b.pair_i.begin() + std::ptrdiff_t(st.pairs),
+                                  [&](std::uint32_t i) { return counted[i] != 0; }));
   st.walls = list_wall_contacts(p, wl, walls, i0, i1, b);
   evaluate_walls(law, p, st.walls, dt, b);
   for (std::uint32_t i = i0; i < i1; ++i)

@@ -72,11 +72,7 @@ void Simulation::step_with(const I& integrator) {
   ++steps_;
   ++steps_since_origin_;
   place_bodies();
-  if (!domain_) {
-    rebuild_if_needed(moved);
-  } else if (!rebuild_if_needed(domain_->max_over_ranks(moved))) {
-    domain_->refresh_ghosts(particles_);
-  }
+  rebuild_if_needed(domain_ ? domain_->refresh_ghosts(particles_, moved) : moved);
   forces_and_correct(integrator);
 }
 
@@ -137,8 +133,8 @@ double Simulation::owned_displacement2(std::size_t b, std::size_t e) const {
   return m2;
 }
 
-bool Simulation::rebuild_if_needed(double moved) {
-  if (!neighbors_.needs_rebuild(moved, walls_)) return false;
+void Simulation::rebuild_if_needed(double moved) {
+  if (!neighbors_.needs_rebuild(moved, walls_)) return;
   // The force pass's buffers are rebuilt after the lists: freed first, so
   // that the peaks of memory of the two do not add.
   workspace_.release();
@@ -146,7 +142,6 @@ bool Simulation::rebuild_if_needed(double moved) {
     domain_->rebuild(particles_, neighbors_, walls_);
   else
     neighbors_.rebuild(particles_, walls_);
-  return true;
 }
 
 template <class C>

@@ -102,8 +102,7 @@ class Simulation {
   void place_bodies();
   /// Rebuilds the lists if a particle that moved `moved` (m), or a body,
   /// may have left them.
-  /// Returns whether it rebuilt.
-  bool rebuild_if_needed(double moved);
+  void rebuild_if_needed(double moved);
   /// The largest squared displacement of the owned particles of [b, e) (a share).
   double owned_displacement2(std::size_t b, std::size_t e) const;
   /// With ranks attached: the whole state gathered from them if they stepped.

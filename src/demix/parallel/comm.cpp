@@ -43,7 +43,8 @@ int ranks() {
 std::vector<Bytes> all_to_all(const std::vector<Bytes>& to, MPI_Comm comm) {
   int n = 0;
   MPI_Comm_size(comm, &n);
-  std::vector<int> send_counts(static_cast<std::size_t>(n)), recv_counts(static_cast<std::size_t>(n));
+  std::vector<int> send_counts(static_cast<std::size_t>(n)),
+      recv_counts(static_cast<std::size_t>(n));
   std::vector<int> send_at(static_cast<std::size_t>(n)), recv_at(static_cast<std::size_t>(n));
   Bytes send;
   for (int r = 0; r < n; ++r) {

@@ -101,10 +101,10 @@ int Decomposition::owner(const Vec3& x) const {
 
 void Decomposition::near(const Vec3& x, double reach, std::vector<int>& out) const {
   int nprocs = 0, nparts = 0;
-  check(Zoltan_LB_Box_PP_Assign(zz_, x.x - reach, x.y - reach, x.z - reach, x.x + reach,
-                                x.y + reach, x.z + reach, procs_.data(), &nprocs, found_.data(),
-                                &nparts),
-        "box assignment");
+  check(
+      Zoltan_LB_Box_PP_Assign(zz_, x.x - reach, x.y - reach, x.z - reach, x.x + reach, x.y + reach,
+                              x.z + reach, procs_.data(), &nprocs, found_.data(), &nparts),
+      "box assignment");
   out.assign(found_.begin(), found_.begin() + nparts);
 }
 

@@ -76,34 +76,45 @@ void put_springs(Packer& out, const Particles& p, const NeighborSearch& nb, std:
     if (nonzero(wl.spring[e])) out.put(wl.element[e]), out.put(wl.spring[e]);
 }
 
+/// The reduction of the force pass's statistics: counts summed (exact in
+/// doubles below 2^53), the largest overlap.
+void reduce_stats(void* in, void* inout, int* len, MPI_Datatype*) {
+  const auto* a = static_cast<const double*>(in);
+  auto* b = static_cast<double*>(inout);
+  for (int k = 0; k < *len; ++k, a += 3, b += 3)
+    b[0] += a[0], b[1] += a[1], b[2] = std::max(a[2], b[2]);
+}
+
 }  // namespace
 
 Share::Share(MPI_Comm comm, double skin, bool gear, double rebalance_above)
-    : comm_(comm),
-      skin_(skin),
-      gear_(gear),
-      rebalance_above_(rebalance_above),
-      dec_(comm, [&] {
+    : comm_(comm), skin_(skin), gear_(gear), rebalance_above_(rebalance_above), dec_(comm, [&] {
         int n = 1;
         MPI_Comm_size(comm, &n);
         return n;
       }()) {
   MPI_Comm_rank(comm_, &me_);
   MPI_Comm_size(comm_, &size_);
+  MPI_Type_contiguous(3, MPI_DOUBLE, &stats_type_);
+  MPI_Type_commit(&stats_type_);
+  MPI_Op_create(reduce_stats, 1, &stats_op_);
 }
 
-double Share::max_over_ranks(double value) {
-  max_all(&value, 1, comm_);
-  return value;
+Share::~Share() {
+  MPI_Op_free(&stats_op_);
+  MPI_Type_free(&stats_type_);
 }
 
 ForceStats Share::sum_over_ranks(const ForceStats& mine) {
-  std::uint64_t counts[2] = {mine.pair_contacts, mine.wall_contacts};
-  sum_all(counts, 2, comm_);
+  double in[3] = {double(mine.pair_contacts), double(mine.wall_contacts),
+                  mine.max_relative_overlap};
+  double out[3] = {0.0, 0.0, 0.0};
+  MPI_Reduce(in, out, 1, stats_type_, stats_op_, 0, comm_);
+  if (me_ != 0) return mine;
   ForceStats all;
-  all.pair_contacts = counts[0];
-  all.wall_contacts = counts[1];
-  all.max_relative_overlap = max_over_ranks(mine.max_relative_overlap);
+  all.pair_contacts = std::uint64_t(out[0]);
+  all.wall_contacts = std::uint64_t(out[1]);
+  all.max_relative_overlap = out[2];
   return all;
 }
 
@@ -205,7 +216,8 @@ void Share::rebuild(Particles& p, NeighborSearch& nb, const WallSet& walls) {
 
 void Share::plan_links(const Particles& p, const NeighborSearch& nb) {
   const std::vector<Vec3>& x = nb.reference_positions();
-  std::vector<std::vector<std::uint32_t>> send(static_cast<std::size_t>(size_)), recv(static_cast<std::size_t>(size_));
+  std::vector<std::vector<std::uint32_t>> send(static_cast<std::size_t>(size_)),
+      recv(static_cast<std::size_t>(size_));
   std::vector<int> near;
   for (std::uint32_t i = 0; i < p.size(); ++i) {
     if (!owned_[i]) {
@@ -234,9 +246,13 @@ void Share::plan_links(const Particles& p, const NeighborSearch& nb) {
   }
 }
 
-void Share::refresh_ghosts(Particles& p) {
+double Share::refresh_ghosts(Particles& p, double moved) {
+  // The rebuild decision's reduction runs while the ghosts travel.
   std::vector<MPI_Request> req;
-  req.reserve(2 * links_.size());
+  req.reserve(2 * links_.size() + 1);
+  double most = 0.0;
+  req.emplace_back();
+  MPI_Iallreduce(&moved, &most, 1, MPI_DOUBLE, MPI_MAX, comm_, &req.back());
   constexpr int kTag = 17;
   for (Link& l : links_) {
     if (l.recv.empty()) continue;
@@ -259,6 +275,7 @@ void Share::refresh_ghosts(Particles& p) {
       for (Vec3* v : {&p.x[i], &p.v[i], &p.w[i]})
         v->x = in[0], v->y = in[1], v->z = in[2], in += 3;
   }
+  return most;
 }
 
 }  // namespace demix::parallel

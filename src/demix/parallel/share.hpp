@@ -33,9 +33,7 @@ struct Imbalance {
   double min = std::numeric_limits<double>::infinity(), max = 0.0, sum = 0.0;
   std::uint64_t samples = 0;
   std::uint64_t rebalances = 0;  ///< new cuts after the first
-  void add(double v) {
-    min = std::min(min, v), max = std::max(max, v), sum += v, ++samples;
-  }
+  void add(double v) { min = std::min(min, v), max = std::max(max, v), sum += v, ++samples; }
   double mean() const { return samples ? sum / double(samples) : 0.0; }
 };
 
@@ -44,10 +42,12 @@ class Share final : public RankDomain {
   /// rebalance_above: new cuts at a rebuild whose max/mean particles per
   /// rank exceeds it.
   Share(MPI_Comm comm, double skin, bool gear, double rebalance_above);
+  ~Share() override;
+  Share(const Share&) = delete;
+  Share& operator=(const Share&) = delete;
 
-  double max_over_ranks(double value) override;
+  double refresh_ghosts(Particles& p, double moved) override;
   void rebuild(Particles& p, NeighborSearch& nb, const WallSet& walls) override;
-  void refresh_ghosts(Particles& p) override;
   const std::vector<std::uint8_t>& owned() const override { return owned_; }
   ForceStats sum_over_ranks(const ForceStats& mine) override;
 
@@ -93,6 +93,8 @@ class Share final : public RankDomain {
   std::vector<std::uint64_t> key_;
   std::vector<Link> links_;
   Imbalance imbalance_;
+  MPI_Datatype stats_type_;  ///< pairs, walls, largest overlap (doubles)
+  MPI_Op stats_op_;          ///< sum, sum, max
 };
 
 }  // namespace demix::parallel

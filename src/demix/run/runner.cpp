@@ -154,8 +154,8 @@ class Run {
   std::vector<std::pair<std::uint64_t, double>> snapshots_;  ///< (step, time), sorted
   std::optional<VtkSeries> vtk_;
   Progress progress_{false, "", 0.0};
-  std::uint64_t first_step_ = 0;     ///< of this session in the phase
-  std::optional<Phase> resumed_in_;  ///< the phase a checkpoint resumes, until it runs
+  std::uint64_t first_step_ = 0;      ///< of this session in the phase
+  std::optional<Phase> resumed_in_;   ///< the phase a checkpoint resumes, until it runs
   parallel::Ranks* ranks_ = nullptr;  ///< under mpirun
 };
 
@@ -339,9 +339,10 @@ Json Run::finish() {
   write_particle_csv(path("particles_final.csv"), sim_.particles());
   series_.commit();
   if (analysis_) analysis_->write_files(dir_);
-  const Json summary =
-      run_summary({sc_, dir_, d_, prog_, sim_, analysis_ ? &*analysis_ : nullptr,
-                   vtk_ ? &vtk_->moments() : nullptr, omp_get_max_threads(), wall_.seconds()});
+  const Json summary = run_summary({sc_, dir_, d_, prog_, sim_, analysis_ ? &*analysis_ : nullptr,
+                                    vtk_ ? &vtk_->moments() : nullptr, omp_get_max_threads(),
+                                    wall_.seconds(), ranks_ ? ranks_->share().ranks() : 1,
+                                    ranks_ ? &ranks_->share().imbalance() : nullptr});
   write_file_atomically(path("summary.json"), summary.dump());
   checkpoints_.remove();  // the run is complete: nothing left to resume
   return summary;

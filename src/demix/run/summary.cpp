@@ -53,6 +53,20 @@ void add_final_state(Json& s, const RunRecord& r) {
   s["neighbor_rebuilds"] = r.sim.neighbors().rebuilds();
 }
 
+/// The load imbalance: max/mean particles per rank, its least, mean and
+/// largest over the list rebuilds (1 for a serial run).
+void add_decomposition(Json& s, const RunRecord& r) {
+  Json b = Json::object();
+  const parallel::Imbalance* i = r.imbalance;
+  const bool seen = i && i->samples > 0;
+  b["min"] = seen ? i->min : 1.0;
+  b["mean"] = seen ? i->mean() : 1.0;
+  b["max"] = seen ? i->max : 1.0;
+  b["samples"] = std::uint64_t(seen ? i->samples : 0);
+  b["rebalances"] = std::uint64_t(i ? i->rebalances : 0);
+  s["load_imbalance"] = b;
+}
+
 void add_timing(Json& s, const RunRecord& r) {
   const double production = r.progress.production_wall_seconds;
   const double n = double(r.sim.particles().size());
@@ -72,6 +86,9 @@ Json run_summary(const RunRecord& r) {
   s["scenario"] = scenario_json(echoed);
   add_derived(s, r.derived);
   s["threads"] = r.threads;
+  s["ranks"] = r.ranks;
+  s["threads_per_rank"] = r.threads;
+  add_decomposition(s, r);
   s["preparation"] =
       preparation_json(r.scenario.preparation, r.progress, double(r.sim.particles().size()));
   if (r.vtk) s["vtk_files"] = std::uint64_t(r.vtk->size());

@@ -7,6 +7,7 @@
 #include "demix/analysis/paper_analysis.hpp"
 #include "demix/engine/simulation.hpp"
 #include "demix/io/json.hpp"
+#include "demix/parallel/share.hpp"
 #include "demix/run/checkpoint.hpp"
 #include "demix/scenario/scenario.hpp"
 
@@ -23,6 +24,10 @@ struct RunRecord {
   const std::vector<VtkMoment>* vtk = nullptr;  ///< the ParaView series, or null
   int threads = 1;
   double wall_seconds = 0.0;  ///< of the whole run, over every session
+  /// Under mpirun: the ranks, and max/mean particles per rank over this
+  /// session's list rebuilds (null: a serial run, one rank holding all).
+  int ranks = 1;
+  const parallel::Imbalance* imbalance = nullptr;
 };
 
 Json run_summary(const RunRecord& r);

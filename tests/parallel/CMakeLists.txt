@@ -1,0 +1,40 @@
+# Runs over MPI ranks (check_ranks.py, through mpirun and the real binary):
+# scenarios/paper.toml for 0.3 s gives byte-identical particles_final.csv and
+# timeseries.csv serially and on 1-4 ranks x 1-2 threads; a run killed under
+# 2 ranks resumes under 3 to the same bytes. --oversubscribe: more ranks than
+# cores; as root, Open MPI needs the two OMPI_ALLOW_RUN_AS_ROOT variables.
+if(NOT DEMIX_PYTHON3)
+  message(WARNING "python3 not found: the MPI tests are not run")
+  return()
+endif()
+set(DEMIX_MPI_ENV "OMP_WAIT_POLICY=PASSIVE" "OMPI_ALLOW_RUN_AS_ROOT=1"
+                  "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1" "OMPI_MCA_rmaps_base_oversubscribe=1")
+set(DEMIX_CHECK_RANKS ${DEMIX_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_ranks.py
+                      $<TARGET_FILE:demix> ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/work)
+add_test(NAME parallel.serial COMMAND ${DEMIX_CHECK_RANKS} serial)
+set_tests_properties(parallel.serial PROPERTIES LABELS parallel TIMEOUT 900
+                     FIXTURES_SETUP parallel_reference ENVIRONMENT "${DEMIX_MPI_ENV}")
+foreach(ranks 1 2 3 4)
+  foreach(threads 1 2)
+    add_test(NAME parallel.ranks${ranks}.threads${threads}
+             COMMAND ${DEMIX_CHECK_RANKS} identical ${ranks} ${threads})
+    set_tests_properties(parallel.ranks${ranks}.threads${threads} PROPERTIES
+                         LABELS parallel TIMEOUT 1800 FIXTURES_REQUIRED parallel_reference
+                         ENVIRONMENT "${DEMIX_MPI_ENV}")
+  endforeach()
+endforeach()
+add_test(NAME parallel.kill_resume COMMAND ${DEMIX_CHECK_RANKS} resume)
+set_tests_properties(parallel.kill_resume PROPERTIES LABELS parallel TIMEOUT 1800
+                     FIXTURES_REQUIRED parallel_reference ENVIRONMENT "${DEMIX_MPI_ENV}")
+
+# Halo exchange and migration, against the serial engine (unit/), on 3 and 4 ranks.
+find_package(GTest REQUIRED)
+add_executable(demix_parallel_tests unit/main.cpp unit/halo_test.cpp)
+target_link_libraries(demix_parallel_tests PRIVATE demix_lib GTest::gtest)
+foreach(ranks 3 4)
+  add_test(NAME parallel.halo.ranks${ranks}
+           COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe -np ${ranks}
+                   $<TARGET_FILE:demix_parallel_tests>)
+  set_tests_properties(parallel.halo.ranks${ranks} PROPERTIES LABELS parallel TIMEOUT 900
+                       ENVIRONMENT "${DEMIX_MPI_ENV};OMP_NUM_THREADS=1")
+endforeach()
