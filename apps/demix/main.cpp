@@ -9,6 +9,8 @@
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -36,7 +38,29 @@ std::string fs_self() {
   return ec ? std::string("demix") : p.string();
 }
 
-int validate(const std::string& file, const std::vector<std::string>& sets) {
+/// The decomposition `ranks` ranks would use at the run's start.
+void print_decomposition(const Prepared& prepared, const Scenario& sc, int ranks) {
+  const Particles& p = prepared.particles;
+  const double reach = 2.0 * prepared.derived.radius_max + sc.neighbor.skin;
+  const auto plan = parallel::plan_decomposition(p.x, reach, ranks);
+  std::size_t most = 0;
+  for (const auto& r : plan)
+    most = std::max(most, r.particles);
+  const double mean = double(p.size()) / double(ranks);
+  fmt::print(
+      "decomposition {} ranks, Zoltan RCB on particle counts: max/mean particles {:.4g}; "
+      "ghosts within {:.4g} m\n",
+      ranks, mean > 0.0 ? double(most) / mean : 1.0, reach);
+  const auto side = [](double v) {
+    return std::abs(v) > 1e300 ? std::string(v < 0 ? "-inf" : "inf") : fmt::format("{:.4g}", v);
+  };
+  for (std::size_t r = 0; r < plan.size(); ++r)
+    fmt::print("  rank {:<4} {:>9} particles {:>9} ghosts  x [{}, {}] y [{}, {}] z [{}, {}] m\n", r,
+               plan[r].particles, plan[r].ghosts, side(plan[r].lo.x), side(plan[r].hi.x),
+               side(plan[r].lo.y), side(plan[r].hi.y), side(plan[r].lo.z), side(plan[r].hi.z));
+}
+
+int validate(const std::string& file, const std::vector<std::string>& sets, int ranks) {
   const Scenario sc = read_scenario_file(file, sets);
   const Prepared prepared = prepare(sc);  // everything run checks before its first step
   const Particles& p = prepared.particles;
@@ -64,6 +88,7 @@ int validate(const std::string& file, const std::vector<std::string>& sets) {
   fmt::print("steps         {} for {:g} s, a sample every {} steps\n", d.steps,
              sc.simulation.duration, d.sample_every);
   fmt::print("memory        about {:.1f} MB\n", double(d.memory_bytes) / 1e6);
+  if (ranks > 0) print_decomposition(prepared, sc, ranks);
   fmt::print("resolved scenario and derived values:\n");
   Json j = Json::object();
   j["scenario_file"] = sc.file;
@@ -203,6 +228,11 @@ int main(int argc, char** argv) {
   validate_cmd->add_option("scenario", file, "Scenario file (TOML)");
   validate_cmd->add_option("--set", sets,
                            "Override a scenario key: section.key=value (repeatable)");
+  int validate_ranks = 0;
+  validate_cmd
+      ->add_option("--ranks", validate_ranks,
+                   "Also report the decomposition this many MPI ranks would use")
+      ->check(CLI::Range(1, 1 << 20));
   // For maintainers, not listed: regenerate the key tables of the documents
   // (docs/scenario.md, docs/contact-laws.md) from the scenario's description.
   std::vector<std::string> key_table_docs;
@@ -233,7 +263,7 @@ int main(int argc, char** argv) {
                  "validate: a scenario file is required\nRun with --help for more information.\n");
       return int(kExitBadInput);
     }
-    if (*validate_cmd) return validate(file, sets);
+    if (*validate_cmd) return validate(file, sets, validate_ranks);
     if (*resume_cmd) return resume(resume_dir, opt);
     if (*paper_cmd) {
       paper.executable = fs_self();

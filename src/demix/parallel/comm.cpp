@@ -2,6 +2,8 @@
 
 #include <cstdlib>
 
+#include "demix/parallel/decomposition.hpp"
+
 namespace demix::parallel {
 
 bool launched_by_mpirun() {
@@ -9,7 +11,35 @@ bool launched_by_mpirun() {
 }
 
 namespace {
-bool g_active = false;
+bool g_active = false;  ///< under mpirun
+bool g_alone = false;   ///< a singleton
+}  // namespace
+
+void start_alone() {
+  int started = 0;
+  MPI_Initialized(&started);
+  if (started) return;
+  int provided = 0;
+  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+  g_alone = true;
+}
+
+std::vector<PlannedRank> plan_decomposition(const std::vector<Vec3>& x, double reach, int ranks) {
+  start_alone();
+  Decomposition dec(MPI_COMM_SELF, ranks);
+  dec.balance(x);
+  std::vector<PlannedRank> plan(static_cast<std::size_t>(ranks));
+  std::vector<int> near;
+  for (const Vec3& p : x) {
+    const int o = dec.owner(p);
+    ++plan[std::size_t(o)].particles;
+    dec.near(p, reach, near);
+    for (int r : near)
+      if (r != o) ++plan[std::size_t(r)].ghosts;
+  }
+  for (int r = 0; r < ranks; ++r)
+    dec.box(r, plan[std::size_t(r)].lo, plan[std::size_t(r)].hi);
+  return plan;
 }
 
 Session::Session(int& argc, char**& argv) {
@@ -20,8 +50,8 @@ Session::Session(int& argc, char**& argv) {
 }
 
 Session::~Session() {
-  if (g_active) MPI_Finalize();
-  g_active = false;
+  if (g_active || g_alone) MPI_Finalize();
+  g_active = g_alone = false;
 }
 
 bool active() {

@@ -10,6 +10,8 @@
 #include <type_traits>
 #include <vector>
 
+#include "demix/core/vec3.hpp"
+
 namespace demix::parallel {
 
 /// True when mpirun (Open MPI) started this process.
@@ -25,8 +27,11 @@ class Session {
   Session& operator=(const Session&) = delete;
 };
 
-/// Whether MPI runs (a Session under mpirun).
+/// Whether a run is under mpirun (a Session there).
 bool active();
+/// Starts MPI in this process alone (a singleton, for `demix validate
+/// --ranks`) unless it runs; the Session finalises it.
+void start_alone();
 /// This process's rank and the number of ranks (0 and 1 without MPI).
 int rank();
 int ranks();
@@ -70,6 +75,15 @@ class Unpacker {
 
 /// All-to-all: to[r] goes to rank r; returns what each rank sent here.
 std::vector<Bytes> all_to_all(const std::vector<Bytes>& to, MPI_Comm comm);
+/// The decomposition N ranks would use for these particles (Zoltan RCB on
+/// their positions, as a run's start): per rank its particles, ghosts
+/// (within 2 r_max + skin of its subdomain) and box; max/mean particles.
+struct PlannedRank {
+  std::size_t particles = 0, ghosts = 0;
+  Vec3 lo, hi;
+};
+std::vector<PlannedRank> plan_decomposition(const std::vector<Vec3>& x, double reach, int ranks);
+
 /// Element-wise largest value over the ranks.
 void max_all(double* values, int n, MPI_Comm comm);
 void sum_all(std::uint64_t* values, int n, MPI_Comm comm);

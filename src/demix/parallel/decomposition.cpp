@@ -108,4 +108,9 @@ void Decomposition::near(const Vec3& x, double reach, std::vector<int>& out) con
   out.assign(found_.begin(), found_.begin() + nparts);
 }
 
+void Decomposition::box(int part, Vec3& lo, Vec3& hi) const {
+  int ndim = 0;
+  check(Zoltan_RCB_Box(zz_, part, &ndim, &lo.x, &lo.y, &lo.z, &hi.x, &hi.y, &hi.z), "RCB box");
+}
+
 }  // namespace demix::parallel

@@ -32,6 +32,8 @@ class Decomposition {
   /// half-width reach around x), its own included; into `out`.
   void near(const Vec3& x, double reach, std::vector<int>& out) const;
   int parts() const { return parts_; }
+  /// The box of subdomain `part` (unbounded sides at +-DBL_MAX).
+  void box(int part, Vec3& lo, Vec3& hi) const;
 
  private:
   Zoltan_Struct* zz_ = nullptr;

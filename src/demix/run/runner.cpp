@@ -415,8 +415,6 @@ void Run::stopped(int sig) const {
                  stop_exit_code(sig));
 }
 
-constexpr double kRebalanceAbove = 1.2;
-
 /// The run, fresh or resumed from a checkpoint: set up, then the same phases.
 Json run(const Scenario& sc, const RunOptions& opt, Checkpoint* resume) {
   const StopSignalScope signals;  // SIGINT, SIGTERM: stop at the next step, saved
@@ -426,7 +424,7 @@ Json run(const Scenario& sc, const RunOptions& opt, Checkpoint* resume) {
   // whole system, the others follow its commands.
   std::optional<parallel::Ranks> ranks;
   if (parallel::active()) {
-    ranks.emplace(make_walls(sc), make_config(sc, prepared.derived), kRebalanceAbove);
+    ranks.emplace(make_walls(sc), make_config(sc, prepared.derived), sc.neighbor.rebalance_imbalance);
     if (parallel::rank() != 0) {
       ranks->serve();
       return Json::object();

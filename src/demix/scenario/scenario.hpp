@@ -280,6 +280,7 @@ struct Scenario {
 
   struct Neighbor {
     double skin = 1.0e-3;  ///< m
+    double rebalance_imbalance = 1.2;
 
     template <class V, class S>
     static void describe(V& v, S& s) {
@@ -291,6 +292,14 @@ struct Scenario {
                      .doc = "Verlet skin: pairs whose surfaces are closer than this are listed; "
                             "the lists are rebuilt when a particle has moved more than half the "
                             "skin (or a particle and a moving body together more than the skin)"});
+      v.key(s.rebalance_imbalance,
+            {.name = "rebalance_imbalance",
+             .bounds = at_least(1.0),
+             .origin = kFromDemix,
+             .doc = "Under mpirun: at a list rebuild where the most particles a rank owns exceed "
+                    "this many times the mean, the subdomains are cut anew (Zoltan RCB) to "
+                    "balance them (docs/scaling.md); no effect on the results, which are the "
+                    "same bits for any decomposition"});
     }
   } neighbor;
 
