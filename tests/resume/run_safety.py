@@ -38,7 +38,7 @@ SCENARIO = os.path.join(HERE, "small.toml")
 # summary.json keys that time the run rather than measure it, and the output
 # folder (the resolved scenario's output.dir)
 TIMING = {"wall_seconds", "production_wall_seconds", "particle_steps_per_second", "threads",
-          "dir"}
+          "threads_per_rank", "dir"}
 OUTPUTS = ["particles_initial.csv", "particles_final.csv", "particles_t0.4.csv", "timeseries.csv",
            "trajectories.csv", "radius_histogram.csv", "velocity_field_xy.csv",
            "velocity_field_xz.csv", "velocity_field_yz.csv"]

@@ -1,5 +1,8 @@
 #include "demix/parallel/ranks.hpp"
 
+#include <cstdio>
+#include <exception>
+
 namespace demix::parallel {
 
 Ranks::Ranks(WallSet walls, SimulationConfig config, double rebalance_above)
@@ -38,6 +41,16 @@ void Ranks::scatter(const Particles& p, const NeighborSearch& nb) {
 }
 
 void Ranks::serve() {
+  try {
+    follow();
+  } catch (const std::exception& e) {
+    // Rank 0 would wait for this rank forever: the whole run stops.
+    std::fprintf(stderr, "error on rank %d: %s\n", share_.rank(), e.what());
+    MPI_Abort(MPI_COMM_WORLD, 1);
+  }
+}
+
+void Ranks::follow() {
   for (;;) {
     Command c;
     broadcast(c);

@@ -38,6 +38,7 @@ class Ranks final : public RemoteRanks {
     StepClock clock;
   };
   void broadcast(Command& c);
+  void follow();
 
   Share share_;
   Simulation local_;

@@ -248,7 +248,8 @@ void Share::plan_links(const Particles& p, const NeighborSearch& nb) {
 
 double Share::refresh_ghosts(Particles& p, double moved) {
   // The rebuild decision's reduction runs while the ghosts travel.
-  std::vector<MPI_Request> req;
+  std::vector<MPI_Request>& req = requests_;
+  req.clear();
   req.reserve(2 * links_.size() + 1);
   double most = 0.0;
   req.emplace_back();

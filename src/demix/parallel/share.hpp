@@ -92,6 +92,7 @@ class Share final : public RankDomain {
   /// cell at the last rebuild, or (after a scatter) its index in the whole.
   std::vector<std::uint64_t> key_;
   std::vector<Link> links_;
+  std::vector<MPI_Request> requests_;  ///< of a ghost refresh (kept: no allocation per step)
   Imbalance imbalance_;
   MPI_Datatype stats_type_;  ///< pairs, walls, largest overlap (doubles)
   MPI_Op stats_op_;          ///< sum, sum, max
