@@ -39,7 +39,7 @@ SCENARIO = os.path.join(HERE, "small.toml")
 # the steps each thread count ran in the last session), and the output folder
 # (the resolved scenario's output.dir)
 TIMING = {"wall_seconds", "production_wall_seconds", "particle_steps_per_second", "threads",
-          "thread_choice", "dir"}
+          "thread_choice", "threads_per_rank", "dir"}
 OUTPUTS = ["particles_initial.csv", "particles_final.csv", "particles_t0.4.csv", "timeseries.csv",
            "trajectories.csv", "radius_histogram.csv", "velocity_field_xy.csv",
            "velocity_field_xz.csv", "velocity_field_yz.csv"]

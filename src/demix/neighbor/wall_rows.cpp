@@ -90,16 +90,17 @@ std::pair<std::uint32_t, std::uint32_t> NeighborSearch::list_wall_row(const Part
   return {std::uint32_t(rows.ids.size() - ids0), std::uint32_t(rows.triangles.size() - tris0)};
 }
 
-void NeighborSearch::fill_wall_rows(bool carry, std::uint32_t b, std::uint32_t e,
+void NeighborSearch::fill_wall_rows(const Particles& p, bool carry, std::uint32_t b, std::uint32_t e,
                                     const WallRows& rows) {
   std::copy(rows.ids.begin(), rows.ids.end(), walls.element.begin() + walls.row_start[b]);
   std::copy(rows.triangles.begin(), rows.triangles.end(),
             walls.mesh_triangle.begin() + walls.mesh_start[b]);
   for (std::uint32_t i = b; i < e; ++i)
     for (std::uint32_t k = walls.row_start[i]; k < walls.row_start[i + 1]; ++k)
-      walls.spring[k] = carry ? old_wall_spring(old_.wall_row, old_.element, old_.wall_spring,
-                                                order_[i], walls.element[k])
-                              : Vec3{};
+      walls.spring[k] = share_  ? share_->wall_spring(p.id[i], walls.element[k])
+                        : carry ? old_wall_spring(old_.wall_row, old_.element, old_.wall_spring,
+                                                  order_[i], walls.element[k])
+                                : Vec3{};
 }
 
 }  // namespace demix

@@ -22,6 +22,8 @@
 #include "demix/io/particle_csv.hpp"
 #include "demix/io/progress.hpp"
 #include "demix/io/vtk.hpp"
+#include "demix/parallel/comm.hpp"
+#include "demix/parallel/ranks.hpp"
 #include "demix/run/blow_up.hpp"
 #include "demix/run/checkpoint.hpp"
 #include "demix/run/stop_signal.hpp"
@@ -105,6 +107,11 @@ class Run {
   void create_folder();
   /// A resumed run: the state of the checkpoint, the outputs it had written.
   void restore(Checkpoint&& c);
+  /// Under mpirun: the ranks step the run's state from now on.
+  void attach(parallel::Ranks& ranks) {
+    ranks_ = &ranks;
+    sim_.attach(&ranks);
+  }
 
   Phase phase() const { return prog_.phase; }
   /// The preparation: the bed settles with the bodies at rest, then the
@@ -163,6 +170,7 @@ class Run {
   int threads_now_ = max_threads_;
   std::vector<std::uint64_t> steps_at_;  ///< this session's steps by thread count - 1
   std::uint64_t session_steps_ = 0;
+  parallel::Ranks* ranks_ = nullptr;  ///< under mpirun
 };
 
 std::optional<PaperAnalysis> make_analysis(const Scenario& sc, const Derived& d,
@@ -215,6 +223,7 @@ void Run::restore(Checkpoint&& c) {
         "was its particle file changed?",
         checkpoints_.path()));
   restore_simulation(sim_, std::move(c.simulation), checkpoints_.path());
+  sim_.state_replaced();
   prog_ = c.progress;
   wall_.before = prog_.wall_seconds;
   resumed_in_ = prog_.phase;
@@ -380,7 +389,9 @@ Json Run::finish() {
                    &lock_,
                    {max_threads_, tuner_.has_value(), steps_at_, tuner_ ? tuner_->switches() : 0,
                     tuner_ ? tuner_->rates() : std::vector<double>{}},
-                   wall_.seconds()});
+                   wall_.seconds(),
+                   ranks_ ? ranks_->share().ranks() : 1,
+                   ranks_ ? &ranks_->share().imbalance() : nullptr});
   write_file_atomically(path("summary.json"), summary.dump());
   checkpoints_.remove();  // the run is complete: nothing left to resume
   return summary;
@@ -467,7 +478,19 @@ Json run(const Scenario& sc, const RunOptions& opt, Checkpoint* resume) {
   if (!opt.quiet)
     for (const std::string& w : mesh_warnings(sc))
       fmt::print(stderr, "warning: {}\n", w);
-  Run r(sc, opt, prepare(sc));  // what validate checks, too
+  Prepared prepared = prepare(sc);  // what validate checks, too
+  // Under mpirun every rank steps its share; rank 0 runs the run over the
+  // whole system, the others follow its commands.
+  std::optional<parallel::Ranks> ranks;
+  if (parallel::active()) {
+    ranks.emplace(make_walls(sc), make_config(sc, prepared.derived), sc.neighbor.rebalance_imbalance);
+    if (parallel::rank() != 0) {
+      ranks->serve();
+      return Json::object();
+    }
+  }
+  Run r(sc, opt, std::move(prepared));
+  if (ranks) r.attach(*ranks);
   if (resume)
     r.restore(std::move(*resume));
   else

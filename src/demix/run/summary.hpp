@@ -10,6 +10,7 @@
 #include "demix/analysis/phase_lock.hpp"
 #include "demix/engine/simulation.hpp"
 #include "demix/io/json.hpp"
+#include "demix/parallel/share.hpp"
 #include "demix/run/checkpoint.hpp"
 #include "demix/scenario/scenario.hpp"
 
@@ -36,6 +37,10 @@ struct RunRecord {
   const PhaseLock* phase_lock = nullptr;        ///< the bodies' common period, or null
   ThreadRecord threads;
   double wall_seconds = 0.0;  ///< of the whole run, over every session
+  /// Under mpirun: the ranks, and max/mean particles per rank over this
+  /// session's list rebuilds (null: a serial run, one rank holding all).
+  int ranks = 1;
+  const parallel::Imbalance* imbalance = nullptr;
 };
 
 Json run_summary(const RunRecord& r);
