@@ -3,12 +3,17 @@
 # timeseries.csv serially and on 1-4 ranks x 1-2 threads; a run killed under
 # 2 ranks resumes under 3 to the same bytes. --oversubscribe: more ranks than
 # cores; as root, Open MPI needs the two OMPI_ALLOW_RUN_AS_ROOT variables.
+# mpi_yield_when_idle: a rank waiting for a message yields its core instead
+# of polling (more ranks than cores: two polling ranks on 2 cores ran a
+# 30 s test for 12 minutes); PROCESSORS 2: a test of several ranks has the
+# machine's two cores to itself under ctest -j2.
 if(NOT DEMIX_PYTHON3)
   message(WARNING "python3 not found: the MPI tests are not run")
   return()
 endif()
 set(DEMIX_MPI_ENV "OMP_WAIT_POLICY=PASSIVE" "OMPI_ALLOW_RUN_AS_ROOT=1"
-                  "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1" "OMPI_MCA_rmaps_base_oversubscribe=1")
+                  "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1" "OMPI_MCA_rmaps_base_oversubscribe=1"
+                  "OMPI_MCA_mpi_yield_when_idle=1")
 set(DEMIX_CHECK_RANKS ${DEMIX_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_ranks.py
                       $<TARGET_FILE:demix> ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/work)
 add_test(NAME parallel.serial COMMAND ${DEMIX_CHECK_RANKS} serial)
@@ -20,12 +25,13 @@ foreach(ranks 1 2 3 4)
              COMMAND ${DEMIX_CHECK_RANKS} identical ${ranks} ${threads})
     set_tests_properties(parallel.ranks${ranks}.threads${threads} PROPERTIES
                          LABELS parallel TIMEOUT 1800 FIXTURES_REQUIRED parallel_reference
-                         ENVIRONMENT "${DEMIX_MPI_ENV}")
+                         ENVIRONMENT "${DEMIX_MPI_ENV}" PROCESSORS 2)
   endforeach()
 endforeach()
 add_test(NAME parallel.kill_resume COMMAND ${DEMIX_CHECK_RANKS} resume)
 set_tests_properties(parallel.kill_resume PROPERTIES LABELS parallel TIMEOUT 1800
-                     FIXTURES_REQUIRED parallel_reference ENVIRONMENT "${DEMIX_MPI_ENV}")
+                     FIXTURES_REQUIRED parallel_reference ENVIRONMENT "${DEMIX_MPI_ENV}"
+                     PROCESSORS 2)
 
 # Halo exchange and migration, against the serial engine (unit/), on 3 and 4 ranks.
 find_package(GTest REQUIRED)
