@@ -300,9 +300,8 @@ void NeighborSearch::count_rows(const Particles& p, const WallSet& wall_set, con
     pairs.row_start[i + 1] = std::uint32_t(mine.size() - before);
     // Under a rank share only the rank's own particles list their walls.
     const bool wall_row = !share_ || share_->owned_sorted[i];
-    const auto [entries, triangles] =
-        wall_row ? list_wall_row(p, wall_set, i, mine_walls)
-                 : std::pair<std::uint32_t, std::uint32_t>{0, 0};
+    const auto [entries, triangles] = wall_row ? list_wall_row(p, wall_set, i, mine_walls)
+                                               : std::pair<std::uint32_t, std::uint32_t>{0, 0};
     walls.row_start[i + 1] = entries;
     walls.mesh_start[i + 1] = triangles;
   }

@@ -194,7 +194,8 @@ class NeighborSearch {
                                                         std::uint32_t i, WallRows& rows) const;
   /// Copies the rows [b, e) of `rows` into the wall list, with the springs
   /// of the old list for the entries that persist (carry).
-  void fill_wall_rows(const Particles& p, bool carry, std::uint32_t b, std::uint32_t e, const WallRows& rows);
+  void fill_wall_rows(const Particles& p, bool carry, std::uint32_t b, std::uint32_t e,
+                      const WallRows& rows);
   /// Calls visit(j) for every j > i within the skin of i, ascending.
   template <class Visit>
   void for_each_candidate(const Particles& p, const Grid& grid, std::uint32_t i,

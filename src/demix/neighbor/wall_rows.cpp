@@ -90,8 +90,8 @@ std::pair<std::uint32_t, std::uint32_t> NeighborSearch::list_wall_row(const Part
   return {std::uint32_t(rows.ids.size() - ids0), std::uint32_t(rows.triangles.size() - tris0)};
 }
 
-void NeighborSearch::fill_wall_rows(const Particles& p, bool carry, std::uint32_t b, std::uint32_t e,
-                                    const WallRows& rows) {
+void NeighborSearch::fill_wall_rows(const Particles& p, bool carry, std::uint32_t b,
+                                    std::uint32_t e, const WallRows& rows) {
   std::copy(rows.ids.begin(), rows.ids.end(), walls.element.begin() + walls.row_start[b]);
   std::copy(rows.triangles.begin(), rows.triangles.end(),
             walls.mesh_triangle.begin() + walls.mesh_start[b]);

@@ -7,27 +7,11 @@
 #include <type_traits>
 #include <unordered_map>
 
+#include "demix/parallel/particle_pack.hpp"
+
 namespace demix::parallel {
 
 namespace {
-
-bool is_derivative(std::string_view field) {
-  return field.starts_with("x_d") || field.starts_with("w_d");
-}
-
-/// Every field of particle i (the Gear derivatives only with Gear-6).
-void put_particle(Packer& out, Particles& p, std::size_t i, bool gear) {
-  p.for_each_field([&](std::string_view name, auto& f) {
-    if (gear || !is_derivative(name)) out.put(f[i]);
-  });
-}
-
-void get_particle(Unpacker& in, Particles& p, bool gear) {
-  p.for_each_field([&](std::string_view name, auto& f) {
-    using T = typename std::decay_t<decltype(f)>::value_type;
-    if (gear || !is_derivative(name)) f.push_back(in.get<T>());
-  });
-}
 
 bool nonzero(const Vec3& v) {
   return v.x != 0.0 || v.y != 0.0 || v.z != 0.0;

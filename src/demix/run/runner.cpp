@@ -483,7 +483,8 @@ Json run(const Scenario& sc, const RunOptions& opt, Checkpoint* resume) {
   // whole system, the others follow its commands.
   std::optional<parallel::Ranks> ranks;
   if (parallel::active()) {
-    ranks.emplace(make_walls(sc), make_config(sc, prepared.derived), sc.neighbor.rebalance_imbalance);
+    ranks.emplace(make_walls(sc), make_config(sc, prepared.derived),
+                  sc.neighbor.rebalance_imbalance);
     if (parallel::rank() != 0) {
       ranks->serve();
       return Json::object();
