@@ -9,6 +9,7 @@
 
 #include "bed.hpp"
 #include "demix/analysis/mixing.hpp"
+#include "demix/engine/detail/force_kernels.hpp"
 
 namespace demix::bench {
 namespace {
@@ -75,6 +76,34 @@ void BM_ForcePass(benchmark::State& state) {
   state.counters["contacts"] = double(sim.last_forces().contacts());
 }
 BENCHMARK(BM_ForcePass)->Arg(1)->Arg(10);
+
+/// The pair kernel alone on the touching pairs of the settled bed, listed
+/// once: Arg 0 the generic kernel (the law inlined in a loop the compiler
+/// vectorises, IEEE division and square root), Arg 1 the force pass's own
+/// kernel for the law (for the paper law with AVX-512: intrinsics, fast
+/// reciprocals, whole records instead of gathers). Per pair.
+void BM_PairKernel(benchmark::State& state) {
+  Simulation sim = settled_simulation(1, 1);
+  Particles& p = sim.particles();
+  PairList pl = sim.neighbors().pairs;
+  std::vector<std::uint32_t> slot(pl.entries());
+  ForceWorkspace::Block b;
+  b.reserve_pairs(pl.entries() + 8);
+  const std::size_t nc = detail::list_touching_pairs_scalar(p, pl, 0, std::uint32_t(p.size()), b,
+                                                            slot.data(), pl.entries());
+  ColumnTable<ReactionColumns> reactions;
+  reactions.reserve(nc);
+  for (auto _ : state) {
+    if (state.range(0) == 0)
+      detail::run_pair_kernel_generic(sim.config().law, p, nc, sim.config().dt, b,
+                                      reactions.columns());
+    else
+      detail::run_pair_kernel(sim.config().law, p, nc, sim.config().dt, b, reactions.columns());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(std::int64_t(state.iterations()) * std::int64_t(nc));
+}
+BENCHMARK(BM_PairKernel)->Arg(0)->Arg(1);
 
 /// Neighbour-list rebuild: cell sort, permutation, pair and wall lists,
 /// springs carried over.

@@ -22,8 +22,15 @@ void ForceWorkspace::reserve_entries(std::size_t entries) {
   if (slot.size() < entries) slot.resize(std::max(entries, 2 * slot.size()));
 }
 
+double* ForceWorkspace::motion_records(std::size_t n) {
+  constexpr std::size_t kAlign = 64;
+  if (motion_.size() < 8 * n + 8) motion_.resize(8 * n + 8);
+  const std::uintptr_t a = reinterpret_cast<std::uintptr_t>(motion_.data());
+  return motion_.data() + ((kAlign - a % kAlign) % kAlign) / sizeof(double);
+}
+
 std::size_t ForceWorkspace::memory_bytes() const {
-  std::size_t b = reaction.bytes() + slot.capacity() * 4;
+  std::size_t b = reaction.bytes() + slot.capacity() * 4 + motion_.capacity() * sizeof(double);
   for (const Block& k : blocks_)
     b += k.pair.bytes() + k.wall.bytes() +
          (k.pair_i.capacity() + k.pair_j.capacity() + k.pair_entry.capacity() +
@@ -36,6 +43,7 @@ void ForceWorkspace::release() {
   blocks_ = {};
   reaction = {};
   slot = {};
+  motion_ = {};
 }
 
 void ForceWorkspace::ensure_threads(int n) {

@@ -238,12 +238,19 @@ class ForceWorkspace {
   std::vector<std::uint32_t> slot;
   void reserve_entries(std::size_t entries);
 
+  /// Room for n motion records (ForceWorkspace::motion), 64-byte aligned.
+  double* motion_records(std::size_t n);
+
   /// Which rows' pairs the pass's statistics count (a rank counts the rows
   /// of the particles it owns, parallel/); null: all.
   const std::uint8_t* counted_rows = nullptr;
 
  private:
   std::vector<Block> blocks_;
+  /// Per particle, eight doubles: v (m/s), w (rad/s), mass (kg), 0: what
+  /// a kernel that loads whole records instead of gathering reads
+  /// (engine/paper_pair_kernel.cpp).
+  std::vector<double> motion_;
 };
 
 }  // namespace demix

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include "demix/engine/detail/force_kernels.hpp"
 #include "demix/engine/flush_denormals.hpp"
@@ -316,9 +317,32 @@ template <class Law>
 }
 
 /// pair_kernel() and wall_kernel() on a block's lists.
+/// True when the law has a pair kernel of its own, which reads the motion
+/// records (ForceWorkspace::motion_records) instead of the particle arrays.
+template <class Law>
+constexpr bool kHasOwnPairKernel = DEMIX_AVX512_LISTING&& std::is_same_v<Law, contact::PaperLaw>;
+
+/// Particles [i0, i1)'s motion records.
+void fill_motion_records(const Particles& p, double* records, std::uint32_t i0, std::uint32_t i1) {
+  for (std::uint32_t i = i0; i < i1; ++i) {
+    double* r = records + 8 * std::size_t(i);
+    r[0] = p.v[i].x, r[1] = p.v[i].y, r[2] = p.v[i].z;
+    r[3] = p.w[i].x, r[4] = p.w[i].y, r[5] = p.w[i].z;
+    r[6] = p.mass[i], r[7] = 0.0;
+  }
+}
+
 template <class Law>
 void evaluate_pairs(const Law& law, const Particles& p, std::size_t nc, double dt, Block& b,
-                    const ReactionColumns& reactions) {
+                    const ReactionColumns& reactions, const double* records) {
+#if DEMIX_AVX512_LISTING
+  if constexpr (kHasOwnPairKernel<Law>) {
+    detail::paper_pair_kernel_avx512(law.params, nc, dt, records, b.pair_i.data(), b.pair_j.data(),
+                                     b.pair.columns(), reactions);
+    return;
+  }
+#endif
+  (void)records;
   pair_kernel(law, nc, dt, components(p.v), components(p.w), p.mass.data(), b.pair_i.data(),
               b.pair_j.data(), b.pair.columns(), reactions);
 }
@@ -358,13 +382,14 @@ struct BlockStats {
 template <class Law>
 BlockStats sum_rows(const Law& law, Particles& p, NeighborSearch& nb, const WallSet& walls,
                     double dt, Block& b, const ReactionColumns& reactions, std::uint32_t* slot,
-                    const std::uint8_t* counted, std::uint32_t i0, std::uint32_t i1) {
+                    const std::uint8_t* counted, const double* records, std::uint32_t i0,
+                    std::uint32_t i1) {
   PairList& pl = nb.pairs;
   WallList& wl = nb.walls;
   const std::uint32_t entries = pl.row_start[p.size()];  // the zero slot
   BlockStats st;
   st.pairs = list_touching_pairs(p, pl, nb.entry_rows().data(), i0, i1, b, slot, entries);
-  evaluate_pairs(law, p, st.pairs, dt, b, reactions.from(pl.row_start[i0]));
+  evaluate_pairs(law, p, st.pairs, dt, b, reactions.from(pl.row_start[i0]), records);
   st.counted_pairs = st.pairs;
   if (counted)
     st.counted_pairs =
@@ -412,15 +437,23 @@ ForceStats compute(const Law& law, Particles& p, NeighborSearch& nb, const WallS
   reactions.torque.store(entries, Vec3{});
   std::uint32_t* slot = ws.slot.data();
 
+  double* records = kHasOwnPairKernel<Law> ? ws.motion_records(n) : nullptr;
+
 #pragma omp parallel reduction(+ : pair_contacts, wall_contacts) reduction(max : max_rel)
   {
     const FlushDenormals ftz;
     Block& b = ws.block(omp_get_thread_num());
+    if constexpr (kHasOwnPairKernel<Law>) {
+#pragma omp for schedule(static)
+      for (std::uint32_t blk = 0; blk < blocks; ++blk)
+        fill_motion_records(p, records, blk * kRowsPerBlock,
+                            std::min(n, (blk + 1) * kRowsPerBlock));
+    }
 #pragma omp for schedule(static)
     for (std::uint32_t blk = 0; blk < blocks; ++blk) {
       const std::uint32_t i0 = blk * kRowsPerBlock, i1 = std::min(n, i0 + kRowsPerBlock);
       const BlockStats st =
-          sum_rows(law, p, nb, walls, dt, b, reactions, slot, ws.counted_rows, i0, i1);
+          sum_rows(law, p, nb, walls, dt, b, reactions, slot, ws.counted_rows, records, i0, i1);
       pair_contacts += st.counted_pairs;
       wall_contacts += st.walls;
       max_rel = std::max(max_rel, st.max_rel);
@@ -446,7 +479,21 @@ ForceStats compute(const Law& law, Particles& p, NeighborSearch& nb, const WallS
 
 void detail::run_pair_kernel(const contact::ContactLaw& law, const Particles& p, std::size_t nc,
                              double dt, Block& b, const ReactionColumns& reactions) {
-  std::visit([&](const auto& l) { evaluate_pairs(l, p, nc, dt, b, reactions); }, law);
+  ForceWorkspace ws;
+  double* records = ws.motion_records(p.size());
+  fill_motion_records(p, records, 0, std::uint32_t(p.size()));
+  std::visit([&](const auto& l) { evaluate_pairs(l, p, nc, dt, b, reactions, records); }, law);
+}
+
+void detail::run_pair_kernel_generic(const contact::ContactLaw& law, const Particles& p,
+                                     std::size_t nc, double dt, Block& b,
+                                     const ReactionColumns& reactions) {
+  std::visit(
+      [&](const auto& l) {
+        pair_kernel(l, nc, dt, components(p.v), components(p.w), p.mass.data(), b.pair_i.data(),
+                    b.pair_j.data(), b.pair.columns(), reactions);
+      },
+      law);
 }
 
 void detail::run_wall_kernel(const contact::ContactLaw& law, const Particles& p, std::size_t nw,

@@ -6,6 +6,8 @@
 // every other contact placed near an edge, so that they act).
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <cstring>
 
 #include "demix/core/rng.hpp"
@@ -204,6 +206,82 @@ TEST(ForcePaths, PairKernelLoopMatchesOneContactAtATimeForEveryLaw) {
       EXPECT_EQ(differ, 0u) << contact::law_name(law) << " sampling " << int(sampling) << ": of "
                             << nc << " pairs";
     }
+  }
+}
+
+/// The largest difference of a and b's Vec3 columns over n rows, in
+/// units of each row's |a| (0 where both are zero).
+double max_relative(const Vec3Columns& a, const Vec3Columns& b, std::size_t n) {
+  double worst = 0.0;
+  for (std::size_t c = 0; c < n; ++c) {
+    const Vec3 x = a.load(c), y = b.load(c);
+    const double scale = norm(x);
+    for (int k = 0; k < 3; ++k)
+      if (x[k] != y[k]) worst = std::max(worst, std::abs(x[k] - y[k]) / scale);
+  }
+  return worst;
+}
+
+// The force pass's own kernel for a law (the paper law with AVX-512: fast
+// reciprocals and inverse square roots, engine/paper_pair_kernel.cpp) gives
+// the generic kernel's results (the scalar law's, IEEE operations) to
+// round-off: every component within 1e-12 of its vector's length, for
+// sticking and sliding pairs, with and without the edge corrections. The
+// fast operations are within a few units in the last place (2e-16
+// relative); the bound leaves room for the cancellations of the law (the
+// normal force of a pair near release is a difference of two large terms).
+TEST(ForcePaths, OwnPairKernelIsTheGenericKernelToRoundOff) {
+  const RandomBed bed(17, 800);
+  const std::uint32_t n = std::uint32_t(bed.p.size());
+  const double dt = 2e-5;
+  for (contact::StepSampling sampling : kSamplings) {
+    const contact::ContactLaw law = test::paper_law(sampling);
+    PairList pl = bed.nb.pairs;
+    std::vector<std::uint32_t> slot(pl.entries());
+    Block b;
+    b.reserve_pairs(pl.entries() + 8);
+    const std::size_t nc =
+        detail::list_touching_pairs_scalar(bed.p, pl, 0, n, b, slot.data(), pl.entries());
+    ASSERT_GT(nc, 1000u);
+    Rng rng(5);  // every third pair near an edge, as in the test above
+    const PairColumns in = b.pair.columns();
+    for (std::size_t c = 0; c < nc; c += 3) {
+      const double rs = in.radius_i[c] + in.radius_j[c], dist = std::sqrt(in.d2[c]);
+      const Vec3 d = in.d.load(c) * ((rs - rng.uniform(0.0, 1e-5)) / dist);
+      in.d.store(c, d);
+      in.d2[c] = norm2(d);
+    }
+    ColumnTable<ReactionColumns> exact_r, fast_r;
+    exact_r.reserve(nc), fast_r.reserve(nc);
+    detail::run_pair_kernel_generic(law, bed.p, nc, dt, b, exact_r.columns());
+    const ColumnTable<ContactResults> exact = copy_results(b.pair.columns().out, nc);
+    detail::run_pair_kernel(law, bed.p, nc, dt, b, fast_r.columns());
+    const ContactResults e = exact.columns(), f = b.pair.columns().out;
+    std::size_t sliding = 0, differing = 0;
+    for (std::size_t c = 0; c < nc; ++c) {
+      const Vec3 force = e.force.load(c), nrm = in.d.load(c) * (1.0 / std::sqrt(in.d2[c]));
+      const double fn = dot(force, nrm);
+      sliding += fn > 0.0 && norm(force - fn * nrm) >= (1.0 - 1e-9) * 0.5 * fn;
+      differing += !same_bits(e.from(c), f.from(c), 1);
+      const double ratio = e.overlap_ratio[c];
+      EXPECT_LE(std::abs(f.overlap_ratio[c] - ratio), 1e-15 * ratio) << "pair " << c;
+    }
+    const char* name = sampling == contact::StepSampling::kUncorrected ? "uncorrected"
+                       : sampling == contact::StepSampling::kPredicted ? "predicted"
+                                                                       : "kick-drift";
+    EXPECT_GT(sliding, nc / 10) << name;
+    EXPECT_LT(sliding, nc - nc / 10) << name;
+    const double kBound = 1e-12;
+    EXPECT_LE(max_relative(e.force, f.force, nc), kBound) << name;
+    EXPECT_LE(max_relative(e.arm_cross, f.arm_cross, nc), kBound) << name;
+    EXPECT_LE(max_relative(e.spring, f.spring, nc), kBound) << name;
+    EXPECT_LE(max_relative(exact_r.columns().force, fast_r.columns().force, nc), kBound) << name;
+    EXPECT_LE(max_relative(exact_r.columns().torque, fast_r.columns().torque, nc), kBound) << name;
+    std::printf(
+        "%s: %zu pairs, %zu sliding, %zu not bit-identical; worst |dF|/|F| %.2e, "
+        "spring %.2e\n",
+        name, nc, sliding, differing, max_relative(e.force, f.force, nc),
+        max_relative(e.spring, f.spring, nc));
   }
 }
 

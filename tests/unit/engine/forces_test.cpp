@@ -141,7 +141,10 @@ TEST(Forces, MatchBruteForceReference) {
     EXPECT_LE(norm(p.force[i] - ref.force[i]), 1e-13 * f_scale) << "particle " << p.id[i];
     EXPECT_LE(norm(p.torque[i] - ref.torque[i]), 1e-13 * t_scale) << "particle " << p.id[i];
   }
-  // Each spring is one contact's own history: bit-identical.
+  // Each spring is one contact's own history: a wall's bit-identical (its
+  // kernel is the law inlined), a pair's to the round-off of the force
+  // pass's own kernel for the law (fast reciprocals and square roots,
+  // force_paths_test.cpp), 1e-12 of its length.
   std::size_t wall_springs = 0;
   for (std::uint32_t i = 0; i < p.size(); ++i) {
     for (std::uint32_t e = nb.pairs.row_start[i]; e < nb.pairs.row_start[i + 1]; ++e) {
@@ -149,7 +152,7 @@ TEST(Forces, MatchBruteForceReference) {
       const Vec3 d = p.x[i] - p.x[j];
       const bool touching = norm(d) < p.radius[i] + p.radius[j];
       const Vec3 want = touching ? ref.pair_spring.at({p.id[i], p.id[j]}) : Vec3{};
-      EXPECT_EQ(nb.pairs.spring[e], want) << p.id[i] << "-" << p.id[j];
+      EXPECT_LE(norm(nb.pairs.spring[e] - want), 1e-12 * norm(want)) << p.id[i] << "-" << p.id[j];
     }
     // A wall entry's spring: the reference's if it took the contact, else
     // cleared.

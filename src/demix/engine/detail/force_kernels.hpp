@@ -42,11 +42,30 @@ std::size_t list_touching_pairs_avx512(const Particles& p, PairList& pl, const s
                                        std::uint32_t* slot, std::uint32_t zero_slot);
 #endif
 
+#if DEMIX_AVX512_LISTING
+/// The paper law's pair kernel with AVX-512 intrinsics and fast reciprocals
+/// and square roots (paper_pair_kernel.cpp), over the nc pairs listed in
+/// `col`: what the generic kernel gives to round-off. records: eight
+/// doubles per particle, v (m/s), w (rad/s), mass (kg) and 0, 64-byte
+/// aligned (ForceWorkspace::motion).
+void paper_pair_kernel_avx512(const contact::PaperParams& law, std::size_t nc, double dt,
+                              const double* records, const std::uint32_t* bi,
+                              const std::uint32_t* bj, const PairColumns& col,
+                              const ReactionColumns& reaction);
+#endif
+
 /// The force pass's pair kernel for the law `law` holds, over the nc pairs
 /// listed in b: the results in b.pair's out columns, the reactions in
 /// `reactions` (rows 0 .. nc-1).
 void run_pair_kernel(const contact::ContactLaw& law, const Particles& p, std::size_t nc, double dt,
                      ForceWorkspace::Block& b, const ReactionColumns& reactions);
+
+/// The generic pair kernel (the law inlined in a loop the compiler
+/// vectorises, IEEE operations: each pair's results are the scalar law's)
+/// for the law `law` holds, even where the force pass has a kernel of its
+/// own for it: the reference of that kernel's tests.
+void run_pair_kernel_generic(const contact::ContactLaw& law, const Particles& p, std::size_t nc,
+                             double dt, ForceWorkspace::Block& b, const ReactionColumns& reactions);
 
 /// The force pass's wall kernel for the law `law` holds, over the nw wall
 /// contacts listed in b: the results in b.wall's out columns.
