@@ -22,15 +22,17 @@ void ForceWorkspace::reserve_entries(std::size_t entries) {
   if (slot.size() < entries) slot.resize(std::max(entries, 2 * slot.size()));
 }
 
-double* ForceWorkspace::motion_records(std::size_t n) {
-  constexpr std::size_t kAlign = 64;
-  if (motion_.size() < 8 * n + 8) motion_.resize(8 * n + 8);
-  const std::uintptr_t a = reinterpret_cast<std::uintptr_t>(motion_.data());
-  return motion_.data() + ((kAlign - a % kAlign) % kAlign) / sizeof(double);
+ParticleRecords ForceWorkspace::records(std::size_t n) {
+  constexpr std::size_t kLine = 8;                                // doubles per 64-byte line
+  const std::size_t place = (4 * n + kLine - 1) / kLine * kLine;  // whole lines
+  if (records_.size() < place + 8 * n + kLine) records_.resize(place + 8 * n + kLine);
+  const std::uintptr_t a = reinterpret_cast<std::uintptr_t>(records_.data());
+  double* base = records_.data() + (kLine - a / sizeof(double) % kLine) % kLine;
+  return {base, base + place};
 }
 
 std::size_t ForceWorkspace::memory_bytes() const {
-  std::size_t b = reaction.bytes() + slot.capacity() * 4 + motion_.capacity() * sizeof(double);
+  std::size_t b = reaction.bytes() + slot.capacity() * 4 + records_.capacity() * sizeof(double);
   for (const Block& k : blocks_)
     b += k.pair.bytes() + k.wall.bytes() +
          (k.pair_i.capacity() + k.pair_j.capacity() + k.pair_entry.capacity() +
@@ -43,7 +45,7 @@ void ForceWorkspace::release() {
   blocks_ = {};
   reaction = {};
   slot = {};
-  motion_ = {};
+  records_ = {};
 }
 
 void ForceWorkspace::ensure_threads(int n) {

@@ -203,6 +203,15 @@ class ColumnTable {
   Layout columns_;
 };
 
+/// Per particle, what the AVX-512 loops load as whole records (one or two
+/// loads and a transpose) instead of gathering field by field: the pair
+/// listing its place, the paper law's pair kernel its motion. Copies of the
+/// particle arrays, written at the start of each force pass.
+struct ParticleRecords {
+  double* place = nullptr;   ///< 4 doubles per particle: x, y, z (m), radius (m)
+  double* motion = nullptr;  ///< 8 doubles per particle: v (m/s), w (rad/s), mass (kg), 0
+};
+
 /// Scratch of the force pass, kept from step to step so that the step loop
 /// does not allocate once it has warmed up. It holds nothing a checkpoint
 /// needs: every pass overwrites what it reads.
@@ -238,8 +247,8 @@ class ForceWorkspace {
   std::vector<std::uint32_t> slot;
   void reserve_entries(std::size_t entries);
 
-  /// Room for n motion records (ForceWorkspace::motion), 64-byte aligned.
-  double* motion_records(std::size_t n);
+  /// Room for n particles' records, 64-byte aligned.
+  ParticleRecords records(std::size_t n);
 
   /// Which rows' pairs the pass's statistics count (a rank counts the rows
   /// of the particles it owns, parallel/); null: all.
@@ -247,10 +256,7 @@ class ForceWorkspace {
 
  private:
   std::vector<Block> blocks_;
-  /// Per particle, eight doubles: v (m/s), w (rad/s), mass (kg), 0: what
-  /// a kernel that loads whole records instead of gathering reads
-  /// (engine/paper_pair_kernel.cpp).
-  std::vector<double> motion_;
+  std::vector<double> records_;  ///< ParticleRecords' storage
 };
 
 }  // namespace demix

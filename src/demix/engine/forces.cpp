@@ -61,13 +61,39 @@ std::size_t detail::list_touching_pairs_scalar(const Particles& p, PairList& pl,
 }
 
 #if DEMIX_AVX512_LISTING
-std::size_t detail::list_touching_pairs_avx512(const Particles& p, PairList& pl,
-                                               const std::uint32_t* rows, std::uint32_t i0,
+namespace {
+
+/// The place records (x, y, z, radius) of particles idx[0..7] (lanes
+/// outside m: lane 0's) as four vectors: eight 32-byte loads and a 4 x 8
+/// transpose (eight shuffles) instead of four gathers.
+[[gnu::always_inline]] inline void load_places(__mmask8 m, const std::uint32_t* idx,
+                                               const double* place, __m512d& x, __m512d& y,
+                                               __m512d& z, __m512d& r) {
+  const auto record = [&](int k) { return place + 4 * std::size_t(idx[(m >> k) & 1 ? k : 0]); };
+  // Records k and k + 4 in the low and high halves: two masked loads (a
+  // masked-off lane never faults, so record(k + 4) - 4 may precede the array).
+  const auto two = [&](int k) {
+    return _mm512_mask_loadu_pd(_mm512_maskz_loadu_pd(0x0f, record(k)), 0xf0, record(k + 4) - 4);
+  };
+  const __m512d z0 = two(0), z1 = two(1), z2 = two(2), z3 = two(3);
+  const __mmask8 all = 0xff;
+  const __m512d t0 = _mm512_maskz_unpacklo_pd(all, z0, z1);  // x0 x1 z0 z1 x4 x5 z4 z5
+  const __m512d t1 = _mm512_maskz_unpackhi_pd(all, z0, z1);  // y0 y1 r0 r1 y4 y5 r4 r5
+  const __m512d t2 = _mm512_maskz_unpacklo_pd(all, z2, z3);
+  const __m512d t3 = _mm512_maskz_unpackhi_pd(all, z2, z3);
+  const __m512i even = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13);
+  const __m512i odd = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+  x = _mm512_permutex2var_pd(t0, even, t2), z = _mm512_permutex2var_pd(t0, odd, t2);
+  y = _mm512_permutex2var_pd(t1, even, t3), r = _mm512_permutex2var_pd(t1, odd, t3);
+}
+
+}  // namespace
+
+std::size_t detail::list_touching_pairs_avx512(PairList& pl, const std::uint32_t* rows,
+                                               const double* place, std::uint32_t i0,
                                                std::uint32_t i1, Block& b, std::uint32_t* slot,
                                                std::uint32_t zero_slot) {
   const std::uint32_t e0 = pl.row_start[i0], e1 = pl.row_start[i1];
-  const double* x = components(p.x);
-  const double* r = p.radius.data();
   double* spring = components(pl.spring);
   std::uint32_t* bi = b.pair_i.data();
   std::uint32_t* bj = b.pair_j.data();
@@ -89,15 +115,11 @@ std::size_t detail::list_touching_pairs_avx512(const Particles& p, PairList& pl,
     const __mmask8 m = left >= 8 ? __mmask8(0xff) : __mmask8((1u << left) - 1u);
     const __m256i jv = _mm256_maskz_loadu_epi32(m, pl.partner.data() + e);
     const __m256i iv = _mm256_maskz_loadu_epi32(m, rows + e);
-    const __m256i j3 = _mm256_add_epi32(_mm256_add_epi32(jv, jv), jv);
-    const __m256i i3 = _mm256_add_epi32(_mm256_add_epi32(iv, iv), iv);
-    const auto gather = [&](__m256i idx, const double* base) {
-      return _mm512_mask_i32gather_pd(zero, m, idx, base, 8);
-    };
-    const __m512d dx = _mm512_sub_pd(gather(i3, x), gather(j3, x));
-    const __m512d dy = _mm512_sub_pd(gather(i3, x + 1), gather(j3, x + 1));
-    const __m512d dz = _mm512_sub_pd(gather(i3, x + 2), gather(j3, x + 2));
-    const __m512d ri = gather(iv, r), rj = gather(jv, r);
+    __m512d xi, yi, zi, ri, xj, yj, zj, rj;
+    load_places(m, rows + e, place, xi, yi, zi, ri);
+    load_places(m, pl.partner.data() + e, place, xj, yj, zj, rj);
+    const __m512d dx = _mm512_sub_pd(xi, xj), dy = _mm512_sub_pd(yi, yj),
+                  dz = _mm512_sub_pd(zi, zj);
     const __m512d rs = _mm512_add_pd(ri, rj);
     const __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)),
                                      _mm512_mul_pd(dz, dz));
@@ -134,17 +156,30 @@ std::size_t detail::list_touching_pairs_avx512(const Particles& p, PairList& pl,
 }
 #endif
 
+void detail::fill_records(const Particles& p, const ParticleRecords& r, std::uint32_t i0,
+                          std::uint32_t i1) {
+  for (std::uint32_t i = i0; i < i1; ++i) {
+    double* place = r.place + 4 * std::size_t(i);
+    place[0] = p.x[i].x, place[1] = p.x[i].y, place[2] = p.x[i].z, place[3] = p.radius[i];
+    double* m = r.motion + 8 * std::size_t(i);
+    m[0] = p.v[i].x, m[1] = p.v[i].y, m[2] = p.v[i].z;
+    m[3] = p.w[i].x, m[4] = p.w[i].y, m[5] = p.w[i].z;
+    m[6] = p.mass[i], m[7] = 0.0;
+  }
+}
+
 namespace {
 
 constexpr std::uint32_t kRowsPerBlock = kParticlesPerBlock;
 
-[[gnu::noinline]] std::size_t list_touching_pairs(const Particles& p, PairList& pl,
+[[gnu::noinline]] std::size_t list_touching_pairs([[maybe_unused]] const Particles& p, PairList& pl,
                                                   [[maybe_unused]] const std::uint32_t* rows,
+                                                  [[maybe_unused]] const double* place,
                                                   std::uint32_t i0, std::uint32_t i1, Block& b,
                                                   std::uint32_t* slot, std::uint32_t zero_slot) {
   b.reserve_pairs(pl.row_start[i1] - pl.row_start[i0] + 8);
 #if DEMIX_AVX512_LISTING
-  return detail::list_touching_pairs_avx512(p, pl, rows, i0, i1, b, slot, zero_slot);
+  return detail::list_touching_pairs_avx512(pl, rows, place, i0, i1, b, slot, zero_slot);
 #else
   return detail::list_touching_pairs_scalar(p, pl, i0, i1, b, slot, zero_slot);
 #endif
@@ -318,27 +353,17 @@ template <class Law>
 
 /// pair_kernel() and wall_kernel() on a block's lists.
 /// True when the law has a pair kernel of its own, which reads the motion
-/// records (ForceWorkspace::motion_records) instead of the particle arrays.
+/// records (ParticleRecords) instead of the particle arrays.
 template <class Law>
 constexpr bool kHasOwnPairKernel = DEMIX_AVX512_LISTING&& std::is_same_v<Law, contact::PaperLaw>;
 
-/// Particles [i0, i1)'s motion records.
-void fill_motion_records(const Particles& p, double* records, std::uint32_t i0, std::uint32_t i1) {
-  for (std::uint32_t i = i0; i < i1; ++i) {
-    double* r = records + 8 * std::size_t(i);
-    r[0] = p.v[i].x, r[1] = p.v[i].y, r[2] = p.v[i].z;
-    r[3] = p.w[i].x, r[4] = p.w[i].y, r[5] = p.w[i].z;
-    r[6] = p.mass[i], r[7] = 0.0;
-  }
-}
-
 template <class Law>
 void evaluate_pairs(const Law& law, const Particles& p, std::size_t nc, double dt, Block& b,
-                    const ReactionColumns& reactions, const double* records) {
+                    const ReactionColumns& reactions, const ParticleRecords& records) {
 #if DEMIX_AVX512_LISTING
   if constexpr (kHasOwnPairKernel<Law>) {
-    detail::paper_pair_kernel_avx512(law.params, nc, dt, records, b.pair_i.data(), b.pair_j.data(),
-                                     b.pair.columns(), reactions);
+    detail::paper_pair_kernel_avx512(law.params, nc, dt, records.motion, b.pair_i.data(),
+                                     b.pair_j.data(), b.pair.columns(), reactions);
     return;
   }
 #endif
@@ -382,13 +407,14 @@ struct BlockStats {
 template <class Law>
 BlockStats sum_rows(const Law& law, Particles& p, NeighborSearch& nb, const WallSet& walls,
                     double dt, Block& b, const ReactionColumns& reactions, std::uint32_t* slot,
-                    const std::uint8_t* counted, const double* records, std::uint32_t i0,
+                    const std::uint8_t* counted, const ParticleRecords& records, std::uint32_t i0,
                     std::uint32_t i1) {
   PairList& pl = nb.pairs;
   WallList& wl = nb.walls;
   const std::uint32_t entries = pl.row_start[p.size()];  // the zero slot
   BlockStats st;
-  st.pairs = list_touching_pairs(p, pl, nb.entry_rows().data(), i0, i1, b, slot, entries);
+  st.pairs =
+      list_touching_pairs(p, pl, nb.entry_rows().data(), records.place, i0, i1, b, slot, entries);
   evaluate_pairs(law, p, st.pairs, dt, b, reactions.from(pl.row_start[i0]), records);
   st.counted_pairs = st.pairs;
   if (counted)
@@ -437,18 +463,19 @@ ForceStats compute(const Law& law, Particles& p, NeighborSearch& nb, const WallS
   reactions.torque.store(entries, Vec3{});
   std::uint32_t* slot = ws.slot.data();
 
-  double* records = kHasOwnPairKernel<Law> ? ws.motion_records(n) : nullptr;
+  const ParticleRecords records = DEMIX_AVX512_LISTING ? ws.records(n) : ParticleRecords{};
 
 #pragma omp parallel reduction(+ : pair_contacts, wall_contacts) reduction(max : max_rel)
   {
     const FlushDenormals ftz;
     Block& b = ws.block(omp_get_thread_num());
-    if constexpr (kHasOwnPairKernel<Law>) {
+#if DEMIX_AVX512_LISTING
+    // The records the listing and the kernel load, complete before any
+    // block reads its partners'.
 #pragma omp for schedule(static)
-      for (std::uint32_t blk = 0; blk < blocks; ++blk)
-        fill_motion_records(p, records, blk * kRowsPerBlock,
-                            std::min(n, (blk + 1) * kRowsPerBlock));
-    }
+    for (std::uint32_t blk = 0; blk < blocks; ++blk)
+      detail::fill_records(p, records, blk * kRowsPerBlock, std::min(n, (blk + 1) * kRowsPerBlock));
+#endif
 #pragma omp for schedule(static)
     for (std::uint32_t blk = 0; blk < blocks; ++blk) {
       const std::uint32_t i0 = blk * kRowsPerBlock, i1 = std::min(n, i0 + kRowsPerBlock);
@@ -480,8 +507,8 @@ ForceStats compute(const Law& law, Particles& p, NeighborSearch& nb, const WallS
 void detail::run_pair_kernel(const contact::ContactLaw& law, const Particles& p, std::size_t nc,
                              double dt, Block& b, const ReactionColumns& reactions) {
   ForceWorkspace ws;
-  double* records = ws.motion_records(p.size());
-  fill_motion_records(p, records, 0, std::uint32_t(p.size()));
+  const ParticleRecords records = ws.records(p.size());
+  detail::fill_records(p, records, 0, std::uint32_t(p.size()));
   std::visit([&](const auto& l) { evaluate_pairs(l, p, nc, dt, b, reactions, records); }, law);
 }
 

@@ -80,8 +80,11 @@ TEST(ForcePaths, PairListingAvx512MatchesTheScalarFormBitForBit) {
       b.reserve_pairs(listed + 8);
       const std::size_t nc = detail::list_touching_pairs_scalar(bed.p, scalar_list, i0, i1, a,
                                                                 scalar_slot.data(), entries);
+      ForceWorkspace ws;
+      const ParticleRecords records = ws.records(n);
+      detail::fill_records(bed.p, records, 0, n);
       const std::size_t nc_avx = detail::list_touching_pairs_avx512(
-          bed.p, avx_list, bed.nb.entry_rows().data(), i0, i1, b, avx_slot.data(), entries);
+          avx_list, bed.nb.entry_rows().data(), records.place, i0, i1, b, avx_slot.data(), entries);
       ASSERT_EQ(nc_avx, nc) << "rows " << i0 << "-" << i1;
       touching += nc, apart += listed - nc;
       EXPECT_TRUE(same_bits(a.pair_i, b.pair_i, nc));

@@ -36,8 +36,9 @@ std::size_t list_touching_pairs_scalar(const Particles& p, PairList& pl, std::ui
 /// same operations in the same order, so the same pairs and values): the
 /// entries of the block are taken in runs of eight whatever their rows, the
 /// touching ones compressed into the lists. rows[e] is the row of entry e
-/// (NeighborSearch::entry_rows()).
-std::size_t list_touching_pairs_avx512(const Particles& p, PairList& pl, const std::uint32_t* rows,
+/// (NeighborSearch::entry_rows()); place the particles' place records
+/// (ParticleRecords, fill_records()).
+std::size_t list_touching_pairs_avx512(PairList& pl, const std::uint32_t* rows, const double* place,
                                        std::uint32_t i0, std::uint32_t i1, ForceWorkspace::Block& b,
                                        std::uint32_t* slot, std::uint32_t zero_slot);
 #endif
@@ -45,14 +46,16 @@ std::size_t list_touching_pairs_avx512(const Particles& p, PairList& pl, const s
 #if DEMIX_AVX512_LISTING
 /// The paper law's pair kernel with AVX-512 intrinsics and fast reciprocals
 /// and square roots (paper_pair_kernel.cpp), over the nc pairs listed in
-/// `col`: what the generic kernel gives to round-off. records: eight
-/// doubles per particle, v (m/s), w (rad/s), mass (kg) and 0, 64-byte
-/// aligned (ForceWorkspace::motion).
+/// `col`: what the generic kernel gives to round-off. records: the
+/// particles' motion records (ParticleRecords, fill_records()).
 void paper_pair_kernel_avx512(const contact::PaperParams& law, std::size_t nc, double dt,
                               const double* records, const std::uint32_t* bi,
                               const std::uint32_t* bj, const PairColumns& col,
                               const ReactionColumns& reaction);
 #endif
+
+/// Particles [i0, i1)'s records (ForceWorkspace::records()).
+void fill_records(const Particles& p, const ParticleRecords& r, std::uint32_t i0, std::uint32_t i1);
 
 /// The force pass's pair kernel for the law `law` holds, over the nc pairs
 /// listed in b: the results in b.pair's out columns, the reactions in
