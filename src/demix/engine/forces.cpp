@@ -438,14 +438,18 @@ BlockStats sum_rows(const Law& law, Particles& p, NeighborSearch& nb, const Wall
 void gather_reactions(Particles& p, const PairList& pl, const ReactionColumns& reactions,
                       const std::uint32_t* slot, const Vec3& gravity, std::uint32_t j0,
                       std::uint32_t j1) {
-  for (std::uint32_t c = pl.col_start[j0]; c < pl.col_start[j1]; ++c) {
-    const std::uint32_t e = pl.col_entry[c];
-    const std::uint32_t j = pl.partner[e], k = slot[e];
-    p.force[j] += reactions.force.load(k);
-    p.torque[j] += reactions.torque.load(k);
+  // Each particle's sums in registers (the same additions in the same
+  // order as into memory, without a store and a reload between two).
+  for (std::uint32_t j = j0; j < j1; ++j) {
+    Vec3 f = p.force[j], t = p.torque[j];
+    for (std::uint32_t c = pl.col_start[j]; c < pl.col_start[j + 1]; ++c) {
+      const std::uint32_t k = slot[pl.col_entry[c]];
+      f += reactions.force.load(k);
+      t += reactions.torque.load(k);
+    }
+    p.force[j] = f + p.mass[j] * gravity;
+    p.torque[j] = t;
   }
-  for (std::uint32_t j = j0; j < j1; ++j)
-    p.force[j] = p.force[j] + p.mass[j] * gravity;
 }
 
 template <class Law, class C>
