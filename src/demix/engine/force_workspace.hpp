@@ -249,6 +249,9 @@ class ForceWorkspace {
 
   /// Room for n particles' records, 64-byte aligned.
   ParticleRecords records(std::size_t n);
+  /// The records' bytes per particle in this build (0 where the force pass
+  /// does not use them: builds without AVX-512).
+  static std::size_t record_bytes_per_particle();
 
   /// Which rows' pairs the pass's statistics count (a rank counts the rows
   /// of the particles it owns, parallel/); null: all.

@@ -156,6 +156,10 @@ std::size_t detail::list_touching_pairs_avx512(PairList& pl, const std::uint32_t
 }
 #endif
 
+std::size_t ForceWorkspace::record_bytes_per_particle() {
+  return DEMIX_AVX512_LISTING ? (4 + 8) * sizeof(double) : 0;
+}
+
 void detail::fill_records(const Particles& p, const ParticleRecords& r, std::uint32_t i0,
                           std::uint32_t i1) {
   for (std::uint32_t i = i0; i < i1; ++i) {

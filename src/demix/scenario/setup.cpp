@@ -9,6 +9,7 @@
 
 #include "demix/core/error.hpp"
 #include "demix/core/rng.hpp"
+#include "demix/engine/force_workspace.hpp"
 #include "demix/geometry/mesh_grid.hpp"
 #include "demix/geometry/mesh_solid.hpp"
 #include "demix/io/particle_csv.hpp"
@@ -422,7 +423,7 @@ void estimate_memory(const Scenario& sc, const Particles& p, Derived& d) {
   const double entries = 2.3 * std::pow(1.0 + sc.neighbor.skin / (2.0 * mean_r), 3);
   const double fields = 8 + 4 * 8 + 5 * 24 + (gear ? 8 * 24 : 0);
   const double lists = 24 + 8 + 12 + 14 + entries * 36;
-  const double force_pass = entries * 52;
+  const double force_pass = entries * 52 + double(ForceWorkspace::record_bytes_per_particle());
   const double analysis = sc.analysis.enabled ? 110 : 0;
   const double rebuild = 40;
   const double per_particle = fields + lists + force_pass + analysis + rebuild;
