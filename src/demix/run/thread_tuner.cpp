@@ -9,7 +9,7 @@ ThreadTuner::ThreadTuner(int max_threads) : ThreadTuner(max_threads, Options{}) 
 ThreadTuner::ThreadTuner(int max_threads, Options options)
     : opt_(options),
       max_(std::max(1, max_threads)),
-      current_(max_),
+      current_(1),
       rate_(std::size_t(max_), 0.0),
       chosen_(max_),
       interval_(options.first_interval) {}
@@ -24,6 +24,13 @@ int ThreadTuner::best() const {
   for (int c = 1; c <= max_; ++c)
     if (rate_[std::size_t(c - 1)] > (1.0 + opt_.margin) * rate_[std::size_t(b - 1)]) b = c;
   return b;
+}
+
+double ThreadTuner::best_other_rate() const {
+  double r = 0.0;
+  for (int c = 1; c <= max_; ++c)
+    if (c != current_) r = std::max(r, rate_[std::size_t(c - 1)]);
+  return r;
 }
 
 void ThreadTuner::finish_probe_round(double wall) {
@@ -42,16 +49,19 @@ void ThreadTuner::finish_probe_round(double wall) {
 int ThreadTuner::update(std::uint64_t steps, double wall) {
   if (max_ <= 1) return current_;
   if (!started_) {
-    // The first round: max_threads first, then each smaller count.
+    // The first round: one thread first, then each larger count.
     started_ = true;
-    for (int c = 1; c < max_; ++c)
+    for (int c = max_; c > 1; --c)
       to_probe_.push_back(c);
     start_window(steps, wall);
     return current_;
   }
   const double dw = wall - w_wall_;
-  if (dw < opt_.window || steps - w_steps_ < opt_.min_steps) return current_;
+  if (steps - w_steps_ < opt_.min_steps) return current_;
   const double rate = double(steps - w_steps_) / dw;
+  const bool losing =
+      mode_ == Mode::kProbe && dw >= opt_.early_window && rate < opt_.give_up * best_other_rate();
+  if (dw < opt_.window && !losing) return current_;
   const double before = rate_[std::size_t(current_ - 1)];
   rate_[std::size_t(current_ - 1)] = rate;
   if (mode_ == Mode::kProbe) {

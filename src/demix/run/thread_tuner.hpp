@@ -14,7 +14,11 @@
 // probe is faster by more than `margin`. While the choice holds, probes come
 // at growing intervals (doubling up to `max_interval`), so that they cost
 // little; a sudden drop of the rate (a process started beside us) re-probes
-// at once.
+// at once. A probe that runs at less than `give_up` of the best rate known
+// ends after `early_window` instead of `window`: on a busy machine two
+// threads run 8-50x slower than one, and a whole window of them cost 15 %
+// of a short run (bench/run-loaded). The first window runs one thread, so
+// that the first probe of more already has a rate to lose against.
 //
 // Rejected designs: OMP_DYNAMIC (libgomp caps the team by n_cpus - loadavg,
 // which counts our own threads and lags); a passive wait policy alone (the
@@ -37,9 +41,12 @@ class ThreadTuner {
     double margin = 0.05;         ///< a probe must be this much faster (relative) to win
     double drop = 0.35;           ///< re-probe when the rate falls this much below the best's
     std::uint64_t min_steps = 4;  ///< a window counts only with this many steps
+    double early_window = 0.02;   ///< wall s after which a clearly losing probe ends
+    double give_up = 0.5;         ///< "clearly losing": below this fraction of the best rate
   };
 
-  /// Chooses among 1 .. max_threads, starting at max_threads.
+  /// Chooses among 1 .. max_threads: one thread first, then each larger
+  /// count, then the fastest.
   explicit ThreadTuner(int max_threads);
   ThreadTuner(int max_threads, Options options);
 
@@ -62,11 +69,13 @@ class ThreadTuner {
   void start_window(std::uint64_t steps, double wall);
   void finish_probe_round(double wall);
   int best() const;
+  /// The best rate measured at a count other than the current one (0: none).
+  double best_other_rate() const;
 
   Options opt_;
   int max_;
   int current_;
-  Mode mode_ = Mode::kProbe;   ///< the first window measures max_threads
+  Mode mode_ = Mode::kProbe;   ///< the first round measures every count
   std::vector<double> rate_;   ///< steps/s by count - 1
   std::vector<int> to_probe_;  ///< counts still to probe in this round
   int chosen_ = 0;             ///< the count exploited between probe rounds

@@ -60,6 +60,19 @@ TEST(ThreadTuner, BusyMachineGoesToOneThread) {
   EXPECT_GT(double(tr.steps), 0.97 * one_thread_steps);
 }
 
+// A short run on a busy machine (two threads 8x slower): the probes of two
+// threads give up after their early window, so that even a 5 s run loses
+// under 2 % to them (a whole window of 0.25 s per probe lost 9 %: the
+// default ran 1.16x slower than --threads 1 in bench/run-loaded).
+TEST(ThreadTuner, ShortBusyRunLosesLittleToProbes) {
+  ThreadTuner tuner(2);
+  const auto busy = [](int t, double) { return t == 2 ? 8 * 100e-6 : 100e-6; };
+  const Trace tr = drive(tuner, 5.0, busy);
+  EXPECT_EQ(tuner.threads(), 1);
+  EXPECT_GT(double(tr.steps), 0.98 * 5.0 / 100e-6);
+  EXPECT_LT(tr.time_at[1], 0.1) << "wall s spent on two threads";
+}
+
 // The load comes at t = 100 s and goes at t = 200 s: the tuner follows it
 // both ways, the first at once (the rate drops), the second within the
 // longest probe interval.
