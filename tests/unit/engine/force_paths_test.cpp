@@ -234,6 +234,7 @@ double max_relative(const Vec3Columns& a, const Vec3Columns& b, std::size_t n) {
 // relative); the bound leaves room for the cancellations of the law (the
 // normal force of a pair near release is a difference of two large terms).
 TEST(ForcePaths, OwnPairKernelIsTheGenericKernelToRoundOff) {
+  if (!DEMIX_AVX512_LISTING) GTEST_SKIP() << "this build has no kernel of its own for any law";
   const RandomBed bed(17, 800);
   const std::uint32_t n = std::uint32_t(bed.p.size());
   const double dt = 2e-5;
