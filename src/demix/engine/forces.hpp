@@ -49,9 +49,15 @@ void for_each_wall_entry(const Particles& p, std::uint32_t i, const WallList& wl
   const Vec3 xi = p.x[i];
   const std::uint32_t end = wall_elements_end(i, wl, walls);
   // Each closest point is computed once; a group with more candidates than
-  // the buffer holds (a body of many rectangles) computes them twice.
+  // the buffer holds (a body of many rectangles) computes them twice. The
+  // buffer is left uninitialised (a union with an empty constructor): a
+  // row would otherwise clear its 8 x 88 bytes every step, which took a
+  // sixth of this function's time.
   constexpr std::uint32_t kBuffer = 8;
-  WallHit hits[kBuffer];
+  union HitBuffer {
+    HitBuffer() {}
+    WallHit at[kBuffer];
+  } hits;
   for (std::uint32_t e = wl.row_start[i]; e < end;) {
     const int group = walls.element(wl.element[e]).group;
     std::uint32_t g_end = e + 1;
@@ -66,14 +72,14 @@ void for_each_wall_entry(const Particles& p, std::uint32_t i, const WallList& wl
     }
     const bool buffered = g_end - e <= kBuffer;
     const auto hit_of = [&](std::uint32_t k) {
-      return buffered ? hits[k - e] : walls.closest(wl.element[k], xi);
+      return buffered ? hits.at[k - e] : walls.closest(wl.element[k], xi);
     };
     bool has_face = false;
     std::uint32_t deepest = end;
     double deepest_h = 0.0;
     for (std::uint32_t k = e; k < g_end; ++k) {
       const WallHit hit = walls.closest(wl.element[k], xi);
-      if (buffered) hits[k - e] = hit;
+      if (buffered) hits.at[k - e] = hit;
       const double h = ri - hit.distance;
       if (h <= 0.0) continue;
       if (hit.feature == Feature::kFace)
