@@ -123,6 +123,21 @@ void copy_pair(Block& a, std::size_t c, Block& one) {
   one.pair_i[0] = a.pair_i[c], one.pair_j[0] = a.pair_j[c];
 }
 
+/// Every `stride`-th of the nc listed pairs moved within the steps in which
+/// a contact starts or ends (or about to): overlaps below 1e-5 m, less than
+/// the approach of one step at most of the bed's speeds (up to 1.7 m/s, and
+/// up to 0.9 m/s of spin at the contact).
+void place_near_edges(const PairColumns& in, std::size_t nc, std::size_t stride,
+                      std::uint64_t seed) {
+  Rng rng(seed);
+  for (std::size_t c = 0; c < nc; c += stride) {
+    const double rs = in.radius_i[c] + in.radius_j[c], dist = std::sqrt(in.d2[c]);
+    const Vec3 d = in.d.load(c) * ((rs - rng.uniform(0.0, 1e-5)) / dist);
+    in.d.store(c, d);
+    in.d2[c] = norm2(d);
+  }
+}
+
 /// The three laws with the edge corrections of `sampling`.
 std::vector<contact::ContactLaw> laws(contact::StepSampling sampling) {
   return {test::paper_law(sampling), test::hooke_law(sampling), test::hertz_mindlin_law(sampling)};
@@ -171,18 +186,7 @@ TEST(ForcePaths, PairKernelLoopMatchesOneContactAtATimeForEveryLaw) {
       const std::size_t nc =
           detail::list_touching_pairs_scalar(bed.p, pl, 0, n, all, slot.data(), pl.entries());
       ASSERT_GT(nc, 1000u);
-      // Every other pair within the steps in which a contact starts or ends
-      // (or about to): overlaps below 1e-5 m, less than the approach of one
-      // step at most of the bed's speeds (up to 1.7 m/s, and up to 0.9 m/s
-      // of spin at the contact).
-      Rng rng(11);
-      const PairColumns in = all.pair.columns();
-      for (std::size_t c = 0; c < nc; c += 2) {
-        const double rs = in.radius_i[c] + in.radius_j[c], dist = std::sqrt(in.d2[c]);
-        const Vec3 d = in.d.load(c) * ((rs - rng.uniform(0.0, 1e-5)) / dist);
-        in.d.store(c, d);
-        in.d2[c] = norm2(d);
-      }
+      place_near_edges(all.pair.columns(), nc, 2, 11);
       ColumnTable<ReactionColumns> reactions, reaction;
       reactions.reserve(nc);
       reaction.reserve(1);
@@ -247,14 +251,8 @@ TEST(ForcePaths, OwnPairKernelIsTheGenericKernelToRoundOff) {
     const std::size_t nc =
         detail::list_touching_pairs_scalar(bed.p, pl, 0, n, b, slot.data(), pl.entries());
     ASSERT_GT(nc, 1000u);
-    Rng rng(5);  // every third pair near an edge, as in the test above
     const PairColumns in = b.pair.columns();
-    for (std::size_t c = 0; c < nc; c += 3) {
-      const double rs = in.radius_i[c] + in.radius_j[c], dist = std::sqrt(in.d2[c]);
-      const Vec3 d = in.d.load(c) * ((rs - rng.uniform(0.0, 1e-5)) / dist);
-      in.d.store(c, d);
-      in.d2[c] = norm2(d);
-    }
+    place_near_edges(in, nc, 3, 5);
     ColumnTable<ReactionColumns> exact_r, fast_r;
     exact_r.reserve(nc), fast_r.reserve(nc);
     detail::run_pair_kernel_generic(law, bed.p, nc, dt, b, exact_r.columns());
