@@ -355,12 +355,14 @@ template <class Law>
   }
 }
 
-/// pair_kernel() and wall_kernel() on a block's lists.
 /// True when the law has a pair kernel of its own, which reads the motion
 /// records (ParticleRecords) instead of the particle arrays.
 template <class Law>
-constexpr bool kHasOwnPairKernel = DEMIX_AVX512_LISTING&& std::is_same_v<Law, contact::PaperLaw>;
+constexpr bool kHasOwnPairKernel =
+    (DEMIX_AVX512_LISTING != 0) && std::is_same_v<Law, contact::PaperLaw>;
 
+/// pair_kernel() (or the law's own kernel) and wall_kernel() on a block's
+/// lists.
 template <class Law>
 void evaluate_pairs(const Law& law, const Particles& p, std::size_t nc, double dt, Block& b,
                     const ReactionColumns& reactions, const ParticleRecords& records) {
