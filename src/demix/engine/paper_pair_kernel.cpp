@@ -1,9 +1,11 @@
 // The paper law's pair kernel written with AVX-512 intrinsics, eight pairs
 // at a time (engine/detail/force_kernels.hpp). It evaluates
-// contact::paper_force() as the generic pair kernel of forces.cpp does, in
-// the same order of operations, but with the fast reciprocals and inverse
-// square roots of simd8.hpp in place of IEEE division and square root,
-// which take most of the generic kernel's time (bench/README.md). The
+// contact::paper_force() as the generic pair kernel of forces.cpp does,
+// formula by formula, but with the fast reciprocals and inverse square
+// roots of simd8.hpp in place of IEEE division and square root (most of the
+// generic kernel's time on the Intel Xeon of the first round, about a third
+// of it on Zen 5: bench/README.md), and with whole motion records loaded
+// and transposed instead of 14 gathers per eight pairs. The
 // distance |x_i - x_j| stays an IEEE square root: the overlap r_i + r_j -
 // |x_i - x_j| loses digits to cancellation, and an error of one unit in
 // the distance's last place would be 1e-12 of a small overlap. The results
@@ -96,10 +98,9 @@ V3 paper_force(const PaperParams& p, const State8& s, double dt, V3& spring) {
 
 /// The geometry of a chunk of pairs, lane by lane: the first of the
 /// kernel's two passes writes it, the second reads it. Two short loops
-/// instead of one long one: the core then overlaps the long chains of
-/// dependent operations (square root, reciprocal, law) of several
-/// iterations, which one iteration of the whole kernel (about 450
-/// instructions) does not let it do.
+/// instead of one long one (about 450 instructions an iteration), so that
+/// the core may overlap the dependency chains of several iterations; on
+/// Zen 5 the gain was within the noise of the measurement (bench/README.md).
 constexpr std::size_t kChunk = 64;
 struct Chunk {
   alignas(64) double n[3][kChunk];
@@ -202,7 +203,9 @@ void pair_law(M8 m, std::size_t c, const PaperParams& law, double dt, const Chun
   store3(m, col.out.arm_cross, c, load1(g.arm_i, k) * nxf);
   store3(m, col.out.spring, c, spring);
   const V8 r_min = min(load(m, col.radius_i + c), load(m, col.radius_j + c));
-  store(m, col.out.overlap_ratio + c, s.overlap * recip(r_min));
+  // IEEE: the step's largest ratio is compared with the limit, and equals
+  // the scalar law's.
+  store(m, col.out.overlap_ratio + c, div_exact(s.overlap, r_min));
   store3(m, reaction.force, c, -f);
   store3(m, reaction.torque, c, -(load1(g.arm_j, k) * nxf));
 }

@@ -266,7 +266,7 @@ TEST(ForcePaths, OwnPairKernelIsTheGenericKernelToRoundOff) {
       sliding += fn > 0.0 && norm(force - fn * nrm) >= (1.0 - 1e-9) * 0.5 * fn;
       differing += !same_bits(e.from(c), f.from(c), 1);
       const double ratio = e.overlap_ratio[c];
-      EXPECT_LE(std::abs(f.overlap_ratio[c] - ratio), 1e-15 * ratio) << "pair " << c;
+      EXPECT_EQ(f.overlap_ratio[c], ratio) << "pair " << c;  // an IEEE division in both
     }
     const char* name = sampling == contact::StepSampling::kUncorrected ? "uncorrected"
                        : sampling == contact::StepSampling::kPredicted ? "predicted"

@@ -1,7 +1,7 @@
 // Eight doubles in an AVX-512 register, with the arithmetic the hand-written
 // contact kernels need written as operators, so that a kernel reads like the
 // scalar law it evaluates. Square roots and reciprocals come in two kinds:
-// the IEEE ones (sqrt_exact) and the fast ones (rsqrt, recip): the
+// the IEEE ones (sqrt_exact, div_exact) and the fast ones (rsqrt, recip): the
 // hardware's 14-bit estimate refined by two Newton steps, whose relative
 // error is below 2^-50 (a few units in the last place) for positive finite
 // arguments. Every operation acts on each lane alone, so a lane's result
@@ -75,6 +75,9 @@ inline V8 select(M8 m, V8 a, V8 b) {
   return {_mm512_mask_blend_pd(m, b.v, a.v)};
 }
 
+inline V8 div_exact(V8 a, V8 b) {
+  return {_mm512_maskz_div_pd(kAll, a.v, b.v)};
+}
 inline V8 sqrt_exact(V8 a) {
   return {_mm512_maskz_sqrt_pd(kAll, a.v)};
 }
