@@ -72,10 +72,13 @@ int validate(const std::string& file, const std::vector<std::string>& sets, int 
   const Particles& p = prepared.particles;
   const Derived& d = prepared.derived;
   fmt::print("scenario      {}\n", file);
-  fmt::print("particles     {} (radius {:.4g} .. {:.4g} m){}\n", p.size(), d.radius_min,
-             d.radius_max,
-             sc.particles.file.empty() ? ", placed at random"
-                                       : fmt::format(", from {}", sc.particles.file));
+  fmt::print(
+      "particles     {} (radius {:.4g} .. {:.4g} m){}\n", p.size(), d.radius_min, d.radius_max,
+      !sc.particles.file.empty() ? fmt::format(", from {}", sc.particles.file)
+      : sc.particles.region.kind == PlacementRegion::Kind::kBox ? ", placed at random in a box"
+      : sc.particles.region.kind == PlacementRegion::Kind::kCylinder
+          ? ", placed at random in a cylinder"
+          : ", placed at random");
   std::string law;
   for (const LawValue& v : d.law_values)
     law += fmt::format("{}{} = {:.6g}{}{}", law.empty() ? "" : ", ", v.name, v.value,

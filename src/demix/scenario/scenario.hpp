@@ -8,6 +8,7 @@
 // strings. A contact law's keys live with the law (contact/laws.hpp).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -20,6 +21,7 @@
 #include "demix/contact/laws.hpp"
 #include "demix/core/schema.hpp"
 #include "demix/core/vec3.hpp"
+#include "demix/geometry/region.hpp"
 #include "demix/geometry/walls.hpp"
 #include "demix/integrate/integrators.hpp"
 
@@ -187,7 +189,8 @@ void describe_body(V& v, S& b, std::size_t k, const Bodies& bodies) {
   v.key(b.name, {.name = "name",
                  .default_text = "\"body<k>\"",
                  .origin = kFromDemix,
-                 .doc = "unique; the time series column `<name>_displacement`"});
+                 .doc = "unique; the time series column `<name>_displacement` (`<name>_angle` "
+                        "for a rotation)"});
   v.rule(!b.name.empty(), "name", "must not be empty");
   for (std::size_t j = 0; j < k && j < bodies.size(); ++j)
     v.rule(bodies[j].name != b.name, "name", fmt::format("duplicate body name \"{}\"", b.name));
@@ -220,6 +223,64 @@ void describe_body(V& v, S& b, std::size_t k, const Bodies& bodies) {
            .doc = "the prescribed motion; its clock is the production run's "
                   "(t = 0 after the preparation)"},
           [&](auto& t) { describe_motion(t, b.motion); });
+}
+
+/// The keys of particles.region: a box or a cylinder, inside the domain box
+/// of size L. `given`: the file has a region table.
+template <class V, class S>
+void describe_region(V& v, S& g, bool given, const Vec3& L) {
+  using namespace schema;
+  using K = PlacementRegion::Kind;
+  v.rule(!(v.given("box") && v.given("cylinder")), "cylinder",
+         "give either box or cylinder, not both");
+  v.rule(!given || v.given("box") || v.given("cylinder"), "box",
+         "a region needs `box = [[x0, y0, z0], [x1, y1, z1]]` or `cylinder = { center, axis, "
+         "radius, length }`");
+  if (v.given("box")) v.set(g.kind, K::kBox);
+  if (v.given("cylinder")) v.set(g.kind, K::kCylinder);
+  const bool box = g.kind == K::kBox, cyl = g.kind == K::kCylinder;
+  v.key(g.box, {.name = "box",
+                .unit = "m",
+                .used = box,
+                .default_text = "—",
+                .doc = "`[[x0, y0, z0], [x1, y1, z1]]`: the box's lowest and highest corners"});
+  v.rule(!box || (g.box[0].x < g.box[1].x && g.box[0].y < g.box[1].y && g.box[0].z < g.box[1].z),
+         "box", "the first corner must be below the second in x, y and z");
+  v.table({.name = "cylinder",
+           .used = cyl,
+           .doc = "a finite cylinder: `{ center = [..], axis = [..], radius = .., length = .. }`"},
+          [&](auto& t) {
+            t.context("a cylinder region");
+            t.key(g.center, {.name = "center",
+                             .unit = "m",
+                             .required = cyl,
+                             .default_text = "—",
+                             .doc = "the centre of the cylinder (mid-way along its axis)"});
+            t.key(g.axis, {.name = "axis", .origin = kFromDemix, .doc = "its axis (normalised)"});
+            t.rule(norm(g.axis) > 0, "axis", "must not be the zero vector");
+            t.set(g.axis, norm(g.axis) > 0 ? g.axis * (1.0 / norm(g.axis)) : Vec3{0, 0, 1});
+            t.key(g.radius, {.name = "radius",
+                             .unit = "m",
+                             .bounds = kPositive,
+                             .required = cyl,
+                             .default_text = "—",
+                             .doc = "its radius"});
+            t.key(g.length, {.name = "length",
+                             .unit = "m",
+                             .bounds = kPositive,
+                             .required = cyl,
+                             .default_text = "—",
+                             .doc = "its length along the axis"});
+          });
+  const auto b = g.bounds();
+  const double slack = 1e-9 * std::max({L.x, L.y, L.z});
+  bool inside = true;
+  for (int k = 0; k < 3; ++k)
+    inside = inside && b[0][k] >= -slack && b[1][k] <= L[k] + slack;
+  v.rule(g.kind == K::kNone || inside, cyl ? "cylinder" : "box",
+         fmt::format("the region ([{}, {}, {}] .. [{}, {}, {}] m) must lie inside the domain "
+                     "[0, {}] x [0, {}] x [0, {}] m",
+                     b[0].x, b[0].y, b[0].z, b[1].x, b[1].y, b[1].z, L.x, L.y, L.z));
 }
 
 struct Scenario {
@@ -373,9 +434,10 @@ struct Scenario {
     double radius_min = 0.005;  ///< m
     double radius_max = 0.015;  ///< m
     std::string file;           ///< CSV of particles (replaces count/radius), resolved path
+    PlacementRegion region;     ///< where random placement puts the spheres (none: the box)
 
     template <class V, class S>
-    static void describe(V& v, S& s) {
+    static void describe(V& v, S& s, const Vec3& domain_size) {
       using namespace schema;
       v.path(s.file, {.name = "file",
                       .used = !s.file.empty(),
@@ -385,6 +447,8 @@ struct Scenario {
       if (!s.file.empty()) {
         v.rule(!v.given("count") && !v.given("radius"), "file",
                "give either file or count/radius, not both");
+        v.rule(!v.given("region"), "file",
+               "give either file or region (for random placement), not both");
         v.set(s.count, 0);
         return;
       }
@@ -393,6 +457,14 @@ struct Scenario {
                       .origin = kFromPaper,
                       .doc = "number of spheres"});
       v.rule(s.count <= 100'000'000, "count", "is too large (limit 1e8)");
+      const bool region = v.given("region");
+      v.table({.name = "region",
+               .used = s.region.kind != PlacementRegion::Kind::kNone,
+               .doc = "where the random placement puts the spheres, each wholly inside: `{ box = "
+                      "[[x0, y0, z0], [x1, y1, z1]] }` or `{ cylinder = { center, axis, radius, "
+                      "length } }`, inside the domain box; none: anywhere in the box (and above "
+                      "an open top). Never across a mesh nor inside a closed solid body"},
+              [&](auto& t) { describe_region(t, s.region, region, domain_size); });
       if (v.holds_number("radius")) {  // equal spheres
         double r = 0;
         v.key(r, {.name = "radius", .unit = "m", .bounds = kPositive});
@@ -588,7 +660,8 @@ struct Scenario {
     v.table({.name = "material"},
             [&](auto& t) { Material::describe(t, sc.material, sc.contact.law); });
     v.table({.name = "neighbor"}, [&](auto& t) { Neighbor::describe(t, sc.neighbor); });
-    v.table({.name = "particles"}, [&](auto& t) { ParticleSource::describe(t, sc.particles); });
+    v.table({.name = "particles"},
+            [&](auto& t) { ParticleSource::describe(t, sc.particles, sc.domain.size); });
     v.tables(sc.bodies,
              TableArray{.key = Key{.name = "body", .doc = "a rigid body"},
                         .not_array = "must be an array of tables: write [[body]]",

@@ -73,6 +73,12 @@ class Doc : public schema::IgnoreChecks {
   void key(const Vec3& f, const Key& k) {
     row(k, fmt::format("`[{}, {}, {}]`", number(f.x), number(f.y), number(f.z)));
   }
+  void key(const std::array<Vec3, 2>& f, const Key& k) {
+    const auto point = [](const Vec3& p) {
+      return fmt::format("[{}, {}, {}]", number(p.x), number(p.y), number(p.z));
+    };
+    row(k, "`[" + point(f[0]) + ", " + point(f[1]) + "]`");
+  }
   void key(const std::vector<double>& f, const Key& k) {
     std::string s;
     for (double x : f)

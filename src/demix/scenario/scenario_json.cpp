@@ -23,6 +23,12 @@ class Echo : public schema::IgnoreChecks {
   void key(const bool& f, const Key& k) { put(k, f); }
   void key(const std::string& f, const Key& k) { put(k, f); }
   void key(const Vec3& f, const Key& k) { put(k, f); }
+  void key(const std::array<Vec3, 2>& f, const Key& k) {
+    Json a = Json::array();
+    a.push_back(f[0]);
+    a.push_back(f[1]);
+    put(k, std::move(a));
+  }
   void key(const std::vector<double>& f, const Key& k) {
     Json a = Json::array();
     for (double x : f)

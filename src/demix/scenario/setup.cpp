@@ -160,19 +160,40 @@ class PlacementGrid {
   std::unordered_map<std::int64_t, std::vector<std::uint32_t>> grid_;
 };
 
-/// Places sphere i of radius r at the first random position that fits. After
-/// 2000 misses the column grows by 10 % (an open top: the loose particles
-/// need more room); a closed box that cannot hold them is refused.
+/// Where sphere centres are drawn: the box [r, L - r] in x and z and
+/// [r, top - r] in y, or the region's bounds shrunk by r.
+std::array<Vec3, 2> draw_box(const Scenario& sc, double r, double top) {
+  const PlacementRegion& region = sc.particles.region;
+  if (region.kind == PlacementRegion::Kind::kNone)
+    return {Vec3{r, r, r}, Vec3{sc.domain.size.x - r, top - r, sc.domain.size.z - r}};
+  std::array<Vec3, 2> b = region.bounds();
+  b[0] += Vec3{r, r, r};
+  b[1] -= Vec3{r, r, r};
+  return b;
+}
+
+/// Places sphere i of radius r at the first random position that fits (in
+/// particles.region, if given). After 2000 misses the column grows by 10 %
+/// (an open top, no region: the loose particles need more room); a closed
+/// box or a region that cannot hold them is refused.
 void place_one(const Scenario& sc, PlacementGrid& grid, std::size_t i, double r, Rng& rng,
                double& top) {
-  const Vec3 L = sc.domain.size;
+  const PlacementRegion& region = sc.particles.region;
+  const bool in_region = region.kind != PlacementRegion::Kind::kNone;
   for (int attempts = 0;;) {
-    const Vec3 c{rng.uniform(r, L.x - r), rng.uniform(r, top - r), rng.uniform(r, L.z - r)};
-    if (grid.fits(c, r)) {
+    const std::array<Vec3, 2> b = draw_box(sc, r, top);
+    const Vec3 c{rng.uniform(b[0].x, b[1].x), rng.uniform(b[0].y, b[1].y),
+                 rng.uniform(b[0].z, b[1].z)};
+    if (region.holds_sphere(c, r) && grid.fits(c, r)) {
       grid.add(c);
       return;
     }
     if (++attempts < 2000) continue;
+    if (in_region)
+      throw InputError(fmt::format(
+          "{}: particles.count: cannot place {} particles in particles.region (placed {}); "
+          "enlarge the region or place fewer particles",
+          sc.file, sc.particles.count, i));
     if (sc.domain.walls[3])
       throw InputError(fmt::format(
           "{}: particles.count: cannot place {} particles in the closed box (placed {}); "

@@ -12,8 +12,10 @@ std::vector<Plane> box_planes(const Scenario& sc);
 
 /// Creates the particles: from the file, or `count` radii drawn uniformly
 /// (seeded) and placed at random without overlap inside the box's x-z
-/// extent, never inside a body (the bounding box of its rectangles), above
-/// the box if it cannot hold the loose particles. Particles from a file are
+/// extent (or wholly inside particles.region), never inside a body (the
+/// bounding box of its rectangles, across a mesh, inside a closed solid mesh,
+/// outside a closed container mesh), above the box if it cannot hold the
+/// loose particles (no region). Particles from a file are
 /// checked: centres inside the walled faces, no overlap with a wall or another
 /// particle above 5 % of the (smaller) radius. Throws InputError.
 Particles make_particles(const Scenario& sc);

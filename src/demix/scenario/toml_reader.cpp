@@ -186,6 +186,24 @@ class Reader {
     f = {v[0], v[1], v[2]};
   }
 
+  /// Two points, `[[x0, y0, z0], [x1, y1, z1]]`.
+  void key(std::array<Vec3, 2>& f, const Key& k) {
+    const toml::node* n = present(k);
+    if (!n) return;
+    const toml::array* a = n->as_array();
+    bool ok = a && a->size() == 2;
+    for (std::size_t p = 0; ok && p < 2; ++p) {
+      const toml::array* point = a->get(p)->as_array();
+      ok = point && point->size() == 3;
+      for (std::size_t c = 0; ok && c < 3; ++c) {
+        const toml::node* e = point->get(c);
+        ok = e->is_number() && std::isfinite(as_double(*e));
+        if (ok) f[p][int(c)] = as_double(*e);
+      }
+    }
+    if (!ok) fail(k.name, "must be two points [[x0, y0, z0], [x1, y1, z1]] of finite numbers");
+  }
+
   void path(std::string& f, const Key& k) {
     key(f, k);
     f = resolve_path(base_dir_, f);

@@ -165,6 +165,21 @@ TEST(ScenarioEcho, EveryLawOfTheRegistryReadsBack) {
   });
 }
 
+TEST(ScenarioEcho, PlacementRegionsReadBack) {
+  const std::string head = "[domain]\nsize = [0.2, 0.2, 0.2]\n[particles]\ncount = 5\n";
+  const std::string box =
+      round_trip(head + "region = { box = [[0.02, 0.1, 0.03], [0.12, 0.19, 0.17]] }\n");
+  EXPECT_TRUE(has(box, "box")) << box;
+  EXPECT_FALSE(has(box, "cylinder")) << box;
+  const std::string cyl =
+      round_trip(head +
+                 "region = { cylinder = { center = [0.1, 0.1, 0.1], axis = [0.0, 2.0, 0.0], "
+                 "radius = 0.04, length = 0.1 } }\n");
+  EXPECT_TRUE(has(cyl, "cylinder")) << cyl;
+  EXPECT_FALSE(has(cyl, "box")) << cyl;
+  EXPECT_FALSE(has(round_trip(head), "region"));
+}
+
 TEST(ScenarioEcho, ThePapersScenarioReadsBack) {
   std::ifstream in(std::string(DEMIX_SOURCE_DIR) + "/scenarios/paper.toml");
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
