@@ -53,7 +53,9 @@ class Body:
         self.name = desc.get("name", "")
         self.rectangles = desc.get("rectangles", [])
         self.motion = desc.get("motion", {})
-        self.moving = self.motion.get("type", "static") != "static"
+        # A rotating body's column is its angle (<name>_angle, rad), not a
+        # displacement: it is drawn at its pose of t = 0 and stirs nothing here.
+        self.moving = self.motion.get("type", "static") not in ("static", "rotate")
         self.column = f"{self.name}_displacement"
         self._run = run
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "demix/analysis/csv_output.hpp"
 
@@ -83,6 +84,7 @@ PaperSample PaperAnalysis::measure(double t, std::span<const Vec3> x, std::span<
   ix.coordination = coordination(x.size(), context.pair_contacts, context.wall_contacts);
   ix.control_volume = bed_control_volume(params_.box, h, bed_floor(context, h), params_.r_max);
   ix.solid_fraction = solid_fraction(x, radius, ix.control_volume);
+  if (params_.axis) s.radial = radial_segregation(x, radius, c, *params_.axis);
   return s;
 }
 
@@ -114,7 +116,7 @@ Json PaperAnalysis::undefined_json() const {
             ? std::string("no particles")
             : fmt::format("one radius ({:g} m): no small or large particles", radius_lo_);
     set({"y_small", "Y_small", "y_large", "Y_large", "M_lacey", "S_y", "S_com"}, why);
-    return undefined;
+    return with_radial(std::move(undefined));
   }
   const auto empty = [](const char* cls, double lo, double hi) {
     return fmt::format("no particle has a radius in the {} class [{:g}, {:g}] m", cls, lo, hi);
@@ -125,6 +127,17 @@ Json PaperAnalysis::undefined_json() const {
   if (n_large_ == 0)
     set({"y_large", "Y_large", "S_y", "S_com"}, empty("large", c.large_min, c.large_max));
   if (n_rest_ == 0) set({"M_lacey"}, "every particle is small: nothing to mix them with");
+  return with_radial(std::move(undefined));
+}
+
+Json PaperAnalysis::with_radial(Json undefined) const {
+  // The radial measure's classes are undefined when the vertical ones are.
+  if (!params_.axis) return undefined;
+  for (const auto& [from, to] : {std::pair{"y_small", "r_axis_small"}, {"y_large", "r_axis_large"}})
+    if (const Json* why = undefined.find(from)) {
+      Json copy = *why;  // (inserting may move what `why` points to)
+      undefined[to] = std::move(copy);
+    }
   return undefined;
 }
 

@@ -4,7 +4,7 @@
 // to call once per sample interval of the production run. A thin layer over
 // the separate measures (mixing.hpp, segregation.hpp, velocity_field.hpp,
 // trajectories.hpp, histogram.hpp, lacey.hpp, segregation_index.hpp,
-// packing.hpp); it adds no arithmetic of its own.
+// packing.hpp, radial_segregation.hpp); it adds no arithmetic of its own.
 #pragma once
 
 #include <cstddef>
@@ -13,12 +13,14 @@
 #include <span>
 
 #include <array>
+#include <optional>
 #include <vector>
 
 #include "demix/analysis/histogram.hpp"
 #include "demix/analysis/lacey.hpp"
 #include "demix/analysis/mixing.hpp"
 #include "demix/analysis/packing.hpp"
+#include "demix/analysis/radial_segregation.hpp"
 #include "demix/analysis/segregation.hpp"
 #include "demix/analysis/segregation_index.hpp"
 #include "demix/analysis/size_classes.hpp"
@@ -51,6 +53,9 @@ struct PaperAnalysisParams {
   double lacey_cell = 0.0;
   /// Cells holding fewer particle centres are not counted (ours).
   std::size_t lacey_min_particles = 8;
+  /// The axis of the radial segregation measure (a drum's: the first
+  /// rotating body's), or none: no radial measure (ours).
+  std::optional<Axis> axis;
 };
 
 /// What a sample needs beyond the particle arrays.
@@ -77,6 +82,7 @@ struct PaperSample {
   MixingResult mixing;
   SegregationResult segregation;
   IndexResult indices;
+  RadialSegregation radial;  ///< NaN without PaperAnalysisParams::axis
 };
 
 /// Samples in which an index that exists for the run's particles was NaN
@@ -142,6 +148,7 @@ class PaperAnalysis {
 
  private:
   Json undefined_json() const;
+  Json with_radial(Json undefined) const;
   Json notes_json(const Json& undefined) const;
   Json indices_json() const;
 

@@ -13,6 +13,15 @@ constexpr const char* kStateColumns = "kinetic_energy,rotational_energy,contacts
 constexpr const char* kMeasureColumns =
     ",Pi_x,Pi_y,Pi_z,Pi,y_small,y_large,y_all,H_PB,Y_small,Y_large,Y_all"
     ",M_lacey,S_y,S_com,Z_pp,Z_pw,phi_bed";
+/// With an axis (a rotating body): the radial segregation measure.
+constexpr const char* kRadialColumns = ",r_axis_small,r_axis_large,r_axis_all";
+
+/// A moving body's column: its rotation angle (rad) if it rotates, else its
+/// displacement along its direction (m).
+std::string body_column(const WallSet& walls, int b) {
+  const Body& body = walls.bodies()[std::size_t(b)];
+  return fmt::format(",{}_{}", body.name, walls.body_rotates(b) ? "angle" : "displacement");
+}
 
 }  // namespace
 
@@ -24,17 +33,20 @@ Sampler::Sampler(const WallSet& walls, PaperAnalysis* analysis) : analysis_(anal
 std::string Sampler::header(const WallSet& walls) const {
   std::string h = fmt::format("t,{},max_relative_overlap", kStateColumns);
   for (int b : moving_)
-    h += fmt::format(",{}_displacement", walls.bodies()[std::size_t(b)].name);
-  if (analysis_) h += kMeasureColumns;
-  return h + "\n";
+    h += body_column(walls, b);
+  return h + measure_header() + "\n";
 }
 
 std::string Sampler::phase_header(const WallSet& walls) const {
   std::string h = fmt::format("period,t,{}", kStateColumns);
   for (int b : moving_)
-    h += fmt::format(",{}_displacement", walls.bodies()[std::size_t(b)].name);
-  if (analysis_) h += kMeasureColumns;
-  return h + "\n";
+    h += body_column(walls, b);
+  return h + measure_header() + "\n";
+}
+
+std::string Sampler::measure_header() const {
+  if (!analysis_) return "";
+  return std::string(kMeasureColumns) + (analysis_->params().axis ? kRadialColumns : "");
 }
 
 std::string Sampler::state_columns(const Simulation& sim) const {
@@ -45,9 +57,12 @@ std::string Sampler::state_columns(const Simulation& sim) const {
 
 std::string Sampler::body_columns(const Simulation& sim) const {
   std::string r;
+  const WallSet& walls = sim.walls();
   for (int b : moving_) {
-    const Body& body = sim.walls().bodies()[std::size_t(b)];
-    r += fmt::format(",{:.17g}", dot(sim.walls().body_offset(b), body.motion.direction));
+    const Body& body = walls.bodies()[std::size_t(b)];
+    r += fmt::format(",{:.17g}", walls.body_rotates(b)
+                                     ? walls.body_angle(b)
+                                     : dot(walls.body_offset(b), body.motion.direction));
   }
   return r;
 }
@@ -62,6 +77,9 @@ std::string Sampler::measure_columns(const PaperSample& s) const {
       g.Y_all);
   r += fmt::format(",{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}", x.lacey.m, x.com.s_y,
                    x.com.s_com, x.coordination.pp, x.coordination.pw, x.solid_fraction);
+  if (analysis_->params().axis)
+    r +=
+        fmt::format(",{:.17g},{:.17g},{:.17g}", s.radial.r_small, s.radial.r_large, s.radial.r_all);
   return r;
 }
 
@@ -117,6 +135,11 @@ PaperAnalysisParams analysis_params(const Scenario& sc, const Derived& d) {
   a.histogram_bins = std::size_t(sc.analysis.histogram_bins);
   a.lacey_cell = sc.analysis.lacey_cell.value_or(0.0);
   a.lacey_min_particles = std::size_t(sc.analysis.lacey_min_particles);
+  for (const Body& b : sc.bodies)
+    if (b.motion.type == Motion::Type::kRotate) {
+      a.axis = Axis{b.motion.center, b.motion.axis};
+      break;
+    }
   return a;
 }
 

@@ -37,6 +37,7 @@ class Sampler {
  private:
   std::string state_columns(const Simulation& sim) const;
   std::string body_columns(const Simulation& sim) const;
+  std::string measure_header() const;
   std::string measure_columns(const PaperSample& s) const;
   SampleContext context(const Simulation& sim) const;
 
