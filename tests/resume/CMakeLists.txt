@@ -5,7 +5,7 @@ if(NOT DEMIX_PYTHON3)
   message(WARNING "python3 not found: the run-safety tests are not run")
   return()
 endif()
-foreach(test kill sigint sigterm damaged blowup existing devfull tinyfs)
+foreach(test kill sigint sigterm damaged blowup existing devfull tinyfs mesh)
   add_test(NAME run_safety.${test}
            COMMAND ${DEMIX_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/run_safety.py $<TARGET_FILE:demix>
                    ${CMAKE_CURRENT_BINARY_DIR}/work ${test})

@@ -22,6 +22,9 @@ TEST is one of:
             message, non-zero exit, no file under a final name
   tinyfs    a 64 KiB tmpfs fills up mid-run, and a read-only one (skipped, exit
             77, where mounting is not allowed)
+  mesh      kill and sigterm on small_drum.toml, a rotating mesh body (the
+            drum turning, its pose in the ParaView files, the radial measure):
+            resumed runs byte-identical to an uninterrupted one (4 kill trials)
 """
 import json
 import os
@@ -418,10 +421,18 @@ def test_tinyfs():
         fail("an output folder that cannot be created went unnoticed")
 
 
+def test_mesh():
+    global SCENARIO
+    SCENARIO = os.path.join(HERE, "small_drum.toml")  # the same outputs as small.toml's
+    os.environ.setdefault("DEMIX_SAFETY_TRIALS", "4")
+    test_kill()
+    test_signal(signal.SIGTERM, 143)
+
+
 TESTS = {"kill": test_kill, "sigint": lambda: test_signal(signal.SIGINT, 130),
          "sigterm": lambda: test_signal(signal.SIGTERM, 143), "damaged": test_damaged,
          "blowup": test_blowup, "existing": test_existing, "devfull": test_devfull,
-         "tinyfs": test_tinyfs}
+         "tinyfs": test_tinyfs, "mesh": test_mesh}
 
 if __name__ == "__main__":
     DEMIX, WORK, name = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2]), sys.argv[3]
