@@ -2,6 +2,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -78,6 +79,28 @@ inline std::vector<std::uint32_t> near(const TriangleMesh& m, const Vec3& p, dou
   for (std::uint32_t t = 0; t < m.triangle_count(); ++t)
     if (m.closest(t, p).distance < reach) c.push_back(t);
   return c;
+}
+
+/// An open tube about the z axis through (cx, cy): n facets around (each
+/// split into two triangles), from z0 to z1, its vertices at radius R and
+/// angles -pi/2 + (k + 1/2) 2 pi / n, so that a facet's middle lies at the
+/// bottom (y = cy - R cos(pi/n)). Normals inward (a drum's wall).
+inline Indexed tube(double cx, double cy, double R, double z0, double z1, int n) {
+  Indexed g;
+  for (int k = 0; k < n; ++k) {
+    const double a = -0.5 * 3.14159265358979323846 + (k + 0.5) * 2.0 * 3.14159265358979323846 / n;
+    g.add({cx + R * std::cos(a), cy + R * std::sin(a), z0});
+    g.add({cx + R * std::cos(a), cy + R * std::sin(a), z1});
+  }
+  for (int k = 0; k < n; ++k) {
+    const std::uint32_t a0 = std::uint32_t(2 * k), a1 = a0 + 1;
+    const std::uint32_t b0 = std::uint32_t(2 * ((k + 1) % n)), b1 = b0 + 1;
+    // Going counter-clockwise (k up) seen from +z, (b - a) x (+z) points out:
+    // wind the other way for inward normals.
+    g.t.push_back({a0, a1, b0});
+    g.t.push_back({b0, a1, b1});
+  }
+  return g;
 }
 
 }  // namespace demix::test
