@@ -305,6 +305,10 @@ def markdown(results, hertz_table, phase_table, phase_before):
     out.append("")
     out.append("T = L / v0 with L = (m* v0^2 / K)^(2/5), K = (4/3) E* sqrt(R*); t_c is the time "
                "the force is positive.")
+    # The mesh bodies' tests are C++ tests of the suite; their section is kept
+    # beside this script, with the figures they print.
+    with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "mesh_bodies.md")) as f:
+        out += [""] + f.read().rstrip("\n").split("\n")
     return "\n".join(out) + "\n"
 
 
