@@ -158,7 +158,9 @@ void NeighborSearch::rebuild(Particles& p, const WallSet& wall_set, RankShare* s
     pairs.col_start.assign(1, 0);
     walls.row_start.assign(1, 0);
     walls.mesh_start.assign(1, 0);
-    built_ = true;
+    // The bodies' poses still: an empty share's rebuild decision is every
+    // other rank's (a stale pose would rebuild here alone).
+    remember_reference(p, wall_set);
     return;
   }
   const Grid grid = sort_by_cell(p);

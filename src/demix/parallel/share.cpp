@@ -13,8 +13,11 @@ namespace demix::parallel {
 
 namespace {
 
+/// Whether a spring must travel: any bit set (a -0.0 component too, which
+/// a serial run carries over and a missing spring would turn into +0.0).
 bool nonzero(const Vec3& v) {
-  return v.x != 0.0 || v.y != 0.0 || v.z != 0.0;
+  return v.x != 0.0 || v.y != 0.0 || v.z != 0.0 || std::signbit(v.x) || std::signbit(v.y) ||
+         std::signbit(v.z);
 }
 
 /// A pair of global ids, the lower first.

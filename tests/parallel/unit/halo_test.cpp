@@ -2,15 +2,18 @@
 // is bit-identical to the same system stepped serially (particles, lists,
 // springs), in the situations a decomposition must survive: contacts across
 // a boundary, particles that change rank with their springs, a particle that
-// crosses two boundaries between rebuilds, ranks that own nothing. Run under
-// mpirun with 3 or 4 ranks.
+// crosses two boundaries between rebuilds, ranks that own nothing, a rank
+// whose whole subdomain lies inside a body. Run under mpirun with 3 or 4
+// ranks.
 #include <gtest/gtest.h>
 
 #include <cstring>
 #include <functional>
+#include <memory>
 #include <set>
 
 #include "../../unit/engine/engine_fixture.hpp"
+#include "../../unit/geometry/mesh_fixtures.hpp"
 #include "demix/engine/simulation.hpp"
 #include "demix/parallel/comm.hpp"
 #include "demix/parallel/ranks.hpp"
@@ -194,6 +197,89 @@ TEST(Halo, RanksThatOwnNothing) {
             });
   if (parallel::rank() == 0) {
     EXPECT_LT(int(used.size()), parallel::ranks());
+  }
+}
+
+/// A channel along x of square section kChannel (planes at y, z = 0 and
+/// kChannel, an end wall at x = kChannelEnd) and a piston: a solid box body
+/// (a closed mesh, normals outward) filling the section, its front face at
+/// x = kPistonFront, moving +x at kPistonSpeed for kPistonTravel, then back.
+constexpr double kChannel = 0.025, kChannelEnd = 0.22, kPistonFront = 0.004;
+constexpr double kPistonSpeed = 3.0, kPistonTravel = 0.07;
+const Vec3 kPistonLo{-0.2, -0.01, -0.01}, kPistonHi{kPistonFront, kChannel + 0.01, kChannel + 0.01};
+
+WallSet piston_channel() {
+  const std::vector<Plane> planes = {{{0, 0, 0}, {0, 1, 0}},
+                                     {{0, kChannel, 0}, {0, -1, 0}},
+                                     {{0, 0, 0}, {0, 0, 1}},
+                                     {{0, 0, kChannel}, {0, 0, -1}},
+                                     {{kChannelEnd, 0, 0}, {-1, 0, 0}}};
+  Body piston;
+  piston.name = "piston";
+  auto shape = std::make_shared<BodyMesh>();
+  shape->mesh = test::box(kPistonLo, kPistonHi, 2).mesh();
+  shape->closed_solid = true;
+  piston.shape = std::move(shape);
+  piston.motion.type = Motion::Type::kTriangle;
+  piston.motion.direction = {1, 0, 0};
+  piston.motion.speed = kPistonSpeed;
+  piston.motion.travel = kPistonTravel;
+  return WallSet(planes, {piston});
+}
+
+/// Whether the box [lo, hi] clipped to the channel is inside [a, b].
+bool inside(Vec3 lo, Vec3 hi, const Vec3& a, const Vec3& b) {
+  lo = {std::max(lo.x, 0.0), std::max(lo.y, 0.0), std::max(lo.z, 0.0)};
+  hi = {std::min(hi.x, kChannelEnd), std::min(hi.y, kChannel), std::min(hi.z, kChannel)};
+  return lo.x < hi.x && a.x <= lo.x && a.y <= lo.y && a.z <= lo.z && hi.x <= b.x && hi.y <= b.y &&
+         hi.z <= b.z;
+}
+
+TEST(Halo, ARankWhoseSubdomainLiesInsideABody) {
+  // Twelve layers of 2 x 2 spheres (radius 5 mm: contacts of about 20
+  // steps) fly down the channel a little slower than the piston, which
+  // catches up and pushes them: the slabs of the first ranks (the cuts stay
+  // those of the start, along x) empty and the piston covers them whole.
+  // Such a rank's lists hold nothing, yet its rebuild decision must stay
+  // every rank's (the piston's travel since its last rebuild), or the ranks
+  // wait for each other for ever; the piston's springs travel with the
+  // particles bit for bit, signed zeros included.
+  Rng rng(11);
+  Particles p;
+  std::int64_t id = 0;
+  for (int ix = 0; ix < 12; ++ix)
+    for (int iy = 0; iy < 2; ++iy)
+      for (int iz = 0; iz < 2; ++iz) {
+        const Vec3 x{0.01 + 0.0103 * ix, 0.00625 + 0.0125 * iy, 0.00625 + 0.0125 * iz};
+        const Vec3 v{kPistonSpeed * rng.uniform(0.95, 0.97), rng.uniform(-0.05, 0.05),
+                     rng.uniform(-0.05, 0.05)};
+        p.add(++id, rng.uniform(0.0049, 0.005), 700.0, x, v);
+      }
+  SimulationConfig cfg = config();
+  cfg.gravity = {};
+  std::uint64_t inside_steps = 0, piston_springs = 0;
+  step_both(
+      std::move(p), piston_channel(), cfg, 1200, 10,
+      [&](Simulation&, Simulation& r, const parallel::Decomposition& d, std::uint64_t) {
+        const Vec3 s = r.walls().bodies()[0].motion.offset(r.time());
+        const std::vector<int> o = owners(r, d);
+        for (int k = 0; k < d.parts(); ++k) {
+          Vec3 lo, hi;
+          d.box(k, lo, hi);
+          if (inside(lo, hi, kPistonLo + s, kPistonHi + s) &&
+              std::find(o.begin(), o.end(), k) == o.end()) {
+            ++inside_steps;
+            break;
+          }
+        }
+        const WallList& wl = r.neighbors().walls;
+        for (std::size_t e = 0; e < wl.element.size(); ++e)
+          piston_springs += wl.element[e] >= r.walls().key_base(0) && norm2(wl.spring[e]) > 0.0;
+      },
+      1e9);
+  if (parallel::rank() == 0) {
+    EXPECT_GE(inside_steps, 10u) << "no rank's subdomain lay inside the piston for long";
+    EXPECT_GT(piston_springs, 0u) << "nothing touched the piston";
   }
 }
 
