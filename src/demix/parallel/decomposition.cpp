@@ -2,6 +2,7 @@
 
 #include <zoltan.h>
 
+#include <cfloat>
 #include <stdexcept>
 #include <string>
 
@@ -109,6 +110,11 @@ void Decomposition::near(const Vec3& x, double reach, std::vector<int>& out) con
 }
 
 void Decomposition::box(int part, Vec3& lo, Vec3& hi) const {
+  if (parts_ == 1) {  // no cut: Zoltan gives an empty box
+    lo = {-DBL_MAX, -DBL_MAX, -DBL_MAX};
+    hi = {DBL_MAX, DBL_MAX, DBL_MAX};
+    return;
+  }
   int ndim = 0;
   check(Zoltan_RCB_Box(zz_, part, &ndim, &lo.x, &lo.y, &lo.z, &hi.x, &hi.y, &hi.z), "RCB box");
 }
