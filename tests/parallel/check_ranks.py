@@ -3,20 +3,40 @@
 
 usage: check_ranks.py DEMIX MPIRUN WORKDIR serial
        check_ranks.py DEMIX MPIRUN WORKDIR identical RANKS THREADS
+       check_ranks.py DEMIX MPIRUN WORKDIR resume
+       check_ranks.py DEMIX MPIRUN WORKDIR drum
+       check_ranks.py DEMIX MPIRUN WORKDIR validate
 
-serial      the reference: scenarios/paper.toml for 0.3 s, serially, one
-            thread (WORKDIR/serial), and again with two threads, which must
-            give the same bytes
+serial      the reference: scenarios/paper.toml, shortened (SETS), serially,
+            one thread (WORKDIR/serial), and again with two threads, which
+            must give the same bytes
 identical   the same run under mpirun -np RANKS with THREADS threads per
-            rank: particles_final.csv and timeseries.csv byte-identical to the
-            reference; summary.json reports the ranks and threads
+            rank: every output byte-identical to the reference's, and
+            summary.json's measures equal; summary.json reports the ranks and
+            threads, and new cuts (particles crossed the boundaries and
+            migrated at the rebuilds until the ranks were unbalanced)
 resume      the run under 2 ranks, killed (SIGKILL, every process) once it
             has written a checkpoint of the production, resumed under 3
             ranks: byte-identical to the reference
+drum        scenarios/drum.toml (a rotating STL mesh), reduced (DRUM_SETS),
+            serially and under 2 ranks: every output byte-identical
+validate    demix validate --ranks N (1-4) reports the decomposition of the
+            run's start: its counts of particles and ghosts per rank are
+            those of the placed particles (particles_initial.csv of a run
+            without settling) in the boxes it prints
+
+The paper's run is short, so that the whole matrix takes a few minutes on
+two cores, yet the ranks' work is the run's: 0.1 s of preparation (the bed
+falls from its random placement through every cut) and 0.05 s of stirring,
+about 11 700 steps and 250 list rebuilds, each a migration, with a sample
+every 0.01 s (each gathers the whole system on rank 0).
 """
+import csv
 import filecmp
+import math
 import json
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -25,8 +45,19 @@ import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 SCENARIO = os.path.join(HERE, "..", "..", "scenarios", "paper.toml")
-SETS = ["--set", "simulation.duration=0.3"]
-COMPARED = ["particles_final.csv", "timeseries.csv"]
+DRUM = os.path.join(HERE, "..", "..", "scenarios", "drum.toml")
+SETS = ["--set", "simulation.duration=0.05", "--set", "preparation.min_time=0.05",
+        "--set", "preparation.max_time=0.1", "--set", "output.sample_interval=0.01"]
+# 200 spheres, a short settling, then 0.2 s of a drum spun up within 0.1 s
+# to 6 rad/s (about a radian of rotation: the bed slides on the turning mesh
+# and crosses the vertical cut of two ranks).
+DRUM_SETS = ["--set", "particles.count=200", "--set", "preparation.min_time=0.05",
+             "--set", "preparation.max_time=0.05", "--set", "simulation.duration=0.2",
+             "--set", "body.0.motion.spin_up=0.1", "--set", "body.0.motion.angular_velocity=6.0",
+             "--set", "output.sample_interval=0.02", "--set", "output.vtk_interval=0.1"]
+# summary.json's keys that depend on how the run was run, not on its results.
+RUN_KEYS = {"wall_seconds", "production_wall_seconds", "particle_steps_per_second", "threads",
+            "thread_choice", "ranks", "threads_per_rank", "load_imbalance", "output"}
 
 
 def fail(msg):
@@ -41,18 +72,46 @@ def run(cmd):
     return r
 
 
-def demix_run(out, threads, ranks=None):
+def demix_run(out, threads, ranks=None, scenario=None, sets=None):
     shutil.rmtree(out, ignore_errors=True)
-    cmd = [DEMIX, "run", SCENARIO, *SETS, "--out", out, "--quiet", "--threads", str(threads)]
+    cmd = [DEMIX, "run", scenario or SCENARIO, *(SETS if sets is None else sets), "--out", out,
+           "--quiet", "--threads", str(threads)]
     if ranks is not None:
         cmd = [MPIRUN, "--oversubscribe", "-np", str(ranks), *cmd]
     run(cmd)
 
 
+def outputs(d):
+    """Every file of a run folder but summary.json, relative to it."""
+    found = []
+    for root, _, files in os.walk(d):
+        found += [os.path.relpath(os.path.join(root, f), d) for f in files]
+    return sorted(f for f in found if f != "summary.json")
+
+
+def measures(summary):
+    """summary.json without the keys of how the run was run."""
+    s = {k: v for k, v in summary.items() if k not in RUN_KEYS}
+    s["preparation"] = {k: v for k, v in s["preparation"].items()
+                        if k not in ("wall_seconds", "particle_steps_per_second")}
+    s["scenario"] = {k: v for k, v in s["scenario"].items() if k != "output"}
+    return s
+
+
+def summary(d):
+    with open(os.path.join(d, "summary.json")) as f:
+        return json.load(f)
+
+
 def same(a, b, what):
-    for f in COMPARED:
+    files = outputs(a)
+    if "particles_final.csv" not in files or files != outputs(b):
+        fail(f"{what}: the run folders hold other files ({a}: {files}, {b}: {outputs(b)})")
+    for f in files:
         if not filecmp.cmp(os.path.join(a, f), os.path.join(b, f), shallow=False):
             fail(f"{what}: {f} differs from the serial run's ({a}, {b})")
+    if measures(summary(a)) != measures(summary(b)):
+        fail(f"{what}: summary.json's measures differ from the serial run's ({a}, {b})")
 
 
 def main():
@@ -69,23 +128,111 @@ def main():
         return
     if mode == "resume":
         return kill_and_resume(work, ref)
+    if mode == "drum":
+        return drum(work)
+    if mode == "validate":
+        return validate(work)
     ranks, threads = int(sys.argv[5]), int(sys.argv[6])
     out = os.path.join(work, f"ranks{ranks}-threads{threads}")
     demix_run(out, threads, ranks)
     same(ref, out, f"{ranks} ranks x {threads} threads")
-    with open(os.path.join(out, "summary.json")) as f:
-        s = json.load(f)
+    s = summary(out)
     if s.get("ranks") != ranks or s.get("threads_per_rank") != threads:
         fail(f"summary.json reports ranks {s.get('ranks')}, threads_per_rank "
              f"{s.get('threads_per_rank')}; expected {ranks}, {threads}")
-    print(f"{ranks} ranks x {threads} threads: identical to the serial run")
+    if ranks > 1 and s["load_imbalance"]["rebalances"] < 1:
+        fail(f"no new cuts in the run: the particles did not cross the ranks' boundaries enough "
+             f"({s['load_imbalance']})")
+    print(f"{ranks} ranks x {threads} threads: identical to the serial run "
+          f"({s['neighbor_rebuilds']} rebuilds, {s['load_imbalance']['rebalances']} new cuts)")
+
+
+def drum(work):
+    ref = os.path.join(work, "drum-serial")
+    out = os.path.join(work, "drum-ranks2")
+    demix_run(ref, 1, scenario=DRUM, sets=DRUM_SETS)
+    demix_run(out, 1, 2, scenario=DRUM, sets=DRUM_SETS)
+    same(ref, out, "the drum on 2 ranks")
+    s = summary(out)
+    if s["ranks"] != 2 or s["load_imbalance"]["samples"] < 50:
+        fail(f"the drum on 2 ranks: {s['ranks']} ranks, {s['load_imbalance']}")
+    print(f"the drum on 2 ranks: every output identical to the serial run "
+          f"({s['neighbor_rebuilds']} rebuilds)")
+
+
+RANK_LINE = re.compile(r"rank (\d+)\s+(\d+) particles\s+(\d+) ghosts\s+x \[(\S+), (\S+)\] "
+                       r"y \[(\S+), (\S+)\] z \[(\S+), (\S+)\] m")
+HEAD_LINE = re.compile(r"decomposition (\d+) ranks, .* max/mean particles (\S+); ghosts within (\S+) m")
+
+
+def printed(v):
+    """A value printed with 4 significant digits and how far it may be off."""
+    x = float(v)
+    return x, (0.0 if math.isinf(x) or x == 0.0
+               else 0.5 * 10.0 ** (math.floor(math.log10(abs(x))) - 3))
+
+
+def count_in(xs, lo, hi, grow):
+    """Points in the box [lo - grow, hi + grow] (per axis)."""
+    return sum(all(lo[k] - grow[k] <= p[k] <= hi[k] + grow[k] for k in range(3)) for p in xs)
+
+
+def check_plan(xs, text, n):
+    head = HEAD_LINE.search(text)
+    rows = RANK_LINE.findall(text)
+    if not head or int(head.group(1)) != n or len(rows) != n:
+        fail(f"validate --ranks {n}: no decomposition of {n} ranks in\n{text}")
+    reach, reach_tol = printed(head.group(3))
+    owned = [int(r[1]) for r in rows]
+    if sum(owned) != len(xs):
+        fail(f"validate --ranks {n}: {sum(owned)} particles over the ranks, {len(xs)} placed")
+    ratio = max(owned) / (len(xs) / n)
+    if abs(ratio - float(head.group(2))) > 1e-3 * ratio or ratio > 1.1:
+        fail(f"validate --ranks {n}: max/mean {head.group(2)}, counts {owned}")
+    boxes = []
+    for r in rows:
+        v = [printed(x) for x in r[3:]]
+        lo, hi = [v[0][0], v[2][0], v[4][0]], [v[1][0], v[3][0], v[5][0]]
+        tol = [max(v[0][1], v[1][1]), max(v[2][1], v[3][1]), max(v[4][1], v[5][1])]
+        boxes.append((lo, hi, tol))
+        # The counts of the placed particles, up to the printed rounding.
+        shrink, grow = [-t for t in tol], tol
+        near_lo = [reach - reach_tol + t for t in shrink]
+        near_hi = [reach + reach_tol + t for t in grow]
+        own = (count_in(xs, lo, hi, shrink), count_in(xs, lo, hi, grow))
+        ghosts = (count_in(xs, lo, hi, near_lo) - own[1], count_in(xs, lo, hi, near_hi) - own[0])
+        if not (own[0] <= int(r[1]) <= own[1] and ghosts[0] <= int(r[2]) <= ghosts[1]):
+            fail(f"validate --ranks {n}, rank {r[0]}: {r[1]} particles, {r[2]} ghosts; in its box "
+                 f"{own[0]}..{own[1]} particles, {ghosts[0]}..{ghosts[1]} ghosts")
+        if n > 1 and int(r[2]) == 0:
+            fail(f"validate --ranks {n}, rank {r[0]}: no ghosts in a bed cut {n} ways")
+    for a in range(n):
+        for b in range(a):
+            (la, ha, _), (lb, hb, _) = boxes[a], boxes[b]
+            if all(max(la[k], lb[k]) < min(ha[k], hb[k]) for k in range(3)):
+                fail(f"validate --ranks {n}: the boxes of ranks {a} and {b} overlap")
+
+
+def validate(work):
+    placed = os.path.join(work, "placed")
+    no_settling = ["--set", "preparation.settle=false"]
+    demix_run(placed, 1, sets=no_settling + ["--set", "simulation.duration=0.01"])
+    with open(os.path.join(placed, "particles_initial.csv")) as f:
+        xs = [tuple(float(v) for v in row[2:5]) for row in csv.reader(f) if row[0] != "id"]
+    for n in (1, 2, 3, 4):
+        text = run([DEMIX, "validate", SCENARIO, *no_settling, "--ranks", str(n)]).stdout
+        check_plan(xs, text, n)
+    r = subprocess.run([DEMIX, "validate", SCENARIO, "--ranks", "0"], capture_output=True, text=True)
+    if r.returncode != 2:
+        fail(f"validate --ranks 0 exited {r.returncode}, not 2")
+    print("validate --ranks 1-4: the decomposition of the placed particles")
 
 
 def kill_and_resume(work, ref):
     out = os.path.join(work, "killed")
     shutil.rmtree(out, ignore_errors=True)
     cmd = [MPIRUN, "--oversubscribe", "-np", "2", DEMIX, "run", SCENARIO, *SETS,
-           "--set", "output.checkpoint_interval=0.05", "--out", out, "--quiet", "--threads", "1"]
+           "--set", "output.checkpoint_interval=0.01", "--out", out, "--quiet", "--threads", "1"]
     p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                          start_new_session=True)
     series = os.path.join(out, "timeseries.csv.part")
