@@ -12,3 +12,7 @@ target_link_libraries(demix_bench PRIVATE demix_bench_bed benchmark::benchmark)
 
 add_executable(demix_bench_scale src/scale.cpp)
 target_link_libraries(demix_bench_scale PRIVATE demix_bench_bed)
+
+# The loopback MPI transport's latency and bandwidth (docs/scaling.md).
+add_executable(demix_bench_pingpong src/pingpong.cpp)
+target_link_libraries(demix_bench_pingpong PRIVATE MPI::MPI_CXX demix_warnings)
