@@ -1,11 +1,10 @@
 # Runs over MPI ranks (check_ranks.py, through mpirun and the real binary):
 # scenarios/paper.toml, shortened (0.1 s of settling, 0.05 s of stirring),
-# gives byte-identical outputs serially and on 1-4 ranks, with 2 threads per
-# rank on 1 and 2 ranks; a run killed under 2 ranks resumes under 3 to the
-# same bytes; the drum (a rotating STL mesh) on 2 ranks gives the serial
-# bytes; `demix validate --ranks N` reports the decomposition of the placed
-# particles. Ranks x threads stay at most 4 on CI's 2 cores: more only
-# oversubscribes them and shows nothing the 2 x 2 run does not.
+# gives byte-identical outputs serially and on 1-4 ranks, each with 1 and 2
+# threads per rank (issue 12's matrix); a run killed under 2 ranks resumes
+# under 3 to the same bytes; the drum (a rotating STL mesh) on 2 ranks gives
+# the serial bytes; `demix validate --ranks N` reports the decomposition of
+# the placed particles.
 # --oversubscribe: more ranks than cores; as root, Open MPI needs the two
 # OMPI_ALLOW_RUN_AS_ROOT variables. mpi_yield_when_idle: a rank waiting for a
 # message yields its core instead of polling (more ranks than cores: two
@@ -28,7 +27,7 @@ add_test(NAME parallel.serial COMMAND ${DEMIX_CHECK_RANKS} serial)
 set_tests_properties(parallel.serial PROPERTIES LABELS parallel TIMEOUT 600
                      FIXTURES_SETUP parallel_reference ENVIRONMENT "${DEMIX_MPI_ENV}"
                      PROCESSORS 2)
-foreach(config 1x2 2x1 2x2 3x1 4x1)
+foreach(config 1x1 1x2 2x1 2x2 3x1 3x2 4x1 4x2)
   string(REPLACE "x" ";" rt ${config})
   list(GET rt 0 ranks)
   list(GET rt 1 threads)
