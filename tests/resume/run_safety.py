@@ -227,7 +227,12 @@ def signalled_run(out, sig, frac, seconds):
         time.sleep(frac * seconds)
         p.send_signal(sig)
         _, err = p.communicate(timeout=600)
-        if p.returncode != 0:
+        # Killed by the signal itself with its work done (summary.json is
+        # the run's last output): the signal came after the run had
+        # restored the default handlers, while the process exited (the
+        # sanitizer build's leak check at exit takes a while).
+        late = p.returncode == -sig and os.path.exists(os.path.join(out, "summary.json"))
+        if p.returncode != 0 and not late:
             return p.returncode, err
         print(f"finished before the signal at {frac:.3f} of the run: again, earlier")
         frac /= 2
