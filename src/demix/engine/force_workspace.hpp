@@ -209,7 +209,8 @@ class ColumnTable {
 /// particle arrays, written at the start of each force pass.
 struct ParticleRecords {
   double* place = nullptr;   ///< 4 doubles per particle: x, y, z (m), radius (m)
-  double* motion = nullptr;  ///< 8 doubles per particle: v (m/s), w (rad/s), mass (kg), 0
+  double* motion = nullptr;  ///< 8 doubles per particle: v (m/s), w (rad/s), mass (kg), 0;
+                             ///< null where no kernel reads them (fill_records skips them)
 };
 
 /// Scratch of the force pass, kept from step to step so that the step loop

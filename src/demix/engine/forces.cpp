@@ -165,6 +165,7 @@ void detail::fill_records(const Particles& p, const ParticleRecords& r, std::uin
   for (std::uint32_t i = i0; i < i1; ++i) {
     double* place = r.place + 4 * std::size_t(i);
     place[0] = p.x[i].x, place[1] = p.x[i].y, place[2] = p.x[i].z, place[3] = p.radius[i];
+    if (!r.motion) continue;
     double* m = r.motion + 8 * std::size_t(i);
     m[0] = p.v[i].x, m[1] = p.v[i].y, m[2] = p.v[i].z;
     m[3] = p.w[i].x, m[4] = p.w[i].y, m[5] = p.w[i].z;
@@ -473,7 +474,8 @@ ForceStats compute(const Law& law, Particles& p, NeighborSearch& nb, const WallS
   reactions.torque.store(entries, Vec3{});
   std::uint32_t* slot = ws.slot.data();
 
-  const ParticleRecords records = DEMIX_AVX512_LISTING ? ws.records(n) : ParticleRecords{};
+  ParticleRecords records = DEMIX_AVX512_LISTING ? ws.records(n) : ParticleRecords{};
+  if (!kHasOwnPairKernel<Law>) records.motion = nullptr;  // no kernel reads them
 
 #pragma omp parallel reduction(+ : pair_contacts, wall_contacts) reduction(max : max_rel)
   {

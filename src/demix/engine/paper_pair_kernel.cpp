@@ -16,7 +16,6 @@
 
 #if DEMIX_AVX512_LISTING
 
-#include <algorithm>
 #include <cmath>
 
 #include "demix/engine/detail/simd8.hpp"
@@ -96,33 +95,6 @@ V3 paper_force(const PaperParams& p, const State8& s, double dt, V3& spring) {
   return fn * s.n + ft;
 }
 
-/// The geometry of a chunk of pairs, lane by lane: the first of the
-/// kernel's two passes writes it, the second reads it. Two short loops
-/// instead of one long one (about 450 instructions an iteration), so that
-/// the core may overlap the dependency chains of several iterations; on
-/// Zen 5 the gain was within the noise of the measurement (bench/README.md).
-constexpr std::size_t kChunk = 64;
-struct Chunk {
-  alignas(64) double n[3][kChunk];
-  alignas(64) double v_rel[3][kChunk];
-  alignas(64) double overlap[kChunk], arm_i[kChunk], arm_j[kChunk];
-  alignas(64) double r_eff[kChunk], m_eff[kChunk], inv_m[kChunk];
-};
-
-V3 load3(const double (&a)[3][kChunk], std::size_t k) {
-  return {{_mm512_load_pd(a[0] + k)}, {_mm512_load_pd(a[1] + k)}, {_mm512_load_pd(a[2] + k)}};
-}
-void store3(double (&a)[3][kChunk], std::size_t k, const V3& v) {
-  _mm512_store_pd(a[0] + k, v.x.v), _mm512_store_pd(a[1] + k, v.y.v),
-      _mm512_store_pd(a[2] + k, v.z.v);
-}
-V8 load1(const double (&a)[kChunk], std::size_t k) {
-  return {_mm512_load_pd(a + k)};
-}
-void store1(double (&a)[kChunk], std::size_t k, V8 v) {
-  _mm512_store_pd(a + k, v.v);
-}
-
 /// The motion records (v, w, mass, 0: eight doubles each) of the particles
 /// idx[0..7] as eight lanes each of v (x, y, z), w (x, y, z) and mass: eight
 /// loads and an 8 x 8 transpose (24 shuffles) instead of seven gathers.
@@ -159,55 +131,38 @@ struct Motion8 {
   return out;
 }
 
-/// Pairs c .. c+7 (lanes m): the normal, overlap, arms, effective radius
-/// and mass and the contact points' relative velocity, into row k of the
-/// chunk.
-void pair_geometry(M8 m, std::size_t c, const double* records, const std::uint32_t* bi,
-                   const std::uint32_t* bj, const PairColumns& col, Chunk& out, std::size_t k) {
+/// Pairs c .. c+7 (lanes m): their geometry and relative velocity, the
+/// law, and its results stored (store_result() of forces.cpp, and the
+/// reaction on j).
+void eight_pairs(M8 m, std::size_t c, const PaperParams& law, double dt, const double* records,
+                 const std::uint32_t* bi, const std::uint32_t* bj, const PairColumns& col,
+                 const ReactionColumns& reaction) {
   const V8 half = splat(0.5);
   const V3 d = load3(m, col.d, c);
   const V8 ri = load(m, col.radius_i + c), rj = load(m, col.radius_j + c);
   const Motion8 a = load_motion(m, bi + c, records), b = load_motion(m, bj + c, records);
   const V8 rs = ri + rj, d2 = load(m, col.d2 + c);
   const V8 dist = sqrt_exact(d2);
-  const V3 nrm = select(d2 > zero(), d * recip(dist), V3{zero(), splat(1.0), zero()});
-  const V8 h = rs - dist;
-  const V8 arm_i = ri - half * h, arm_j = rj - half * h;
-  const V8 mm = a.mass * b.mass;
-  store3(out.n, k, nrm);
-  store3(out.v_rel, k, a.v - b.v - arm_i * cross(a.w, nrm) - arm_j * cross(b.w, nrm));
-  store1(out.overlap, k, h);
-  store1(out.arm_i, k, arm_i);
-  store1(out.arm_j, k, arm_j);
-  store1(out.r_eff, k, ri * rj * recip(rs));
-  store1(out.m_eff, k, mm * recip(a.mass + b.mass));
-  store1(out.inv_m, k, (a.mass + b.mass) * recip(mm));
-}
-
-/// Pairs c .. c+7 (lanes m), their geometry in row k of the chunk: the law,
-/// and its results stored.
-void pair_law(M8 m, std::size_t c, const PaperParams& law, double dt, const Chunk& g, std::size_t k,
-              const PairColumns& col, const ReactionColumns& reaction) {
   State8 s;
-  s.n = load3(g.n, k);
-  s.v_rel = load3(g.v_rel, k);
-  s.overlap = load1(g.overlap, k);
-  s.r_eff = load1(g.r_eff, k);
-  s.m_eff = load1(g.m_eff, k);
-  s.inv_m = load1(g.inv_m, k);
+  s.n = select(d2 > zero(), d * recip(dist), V3{zero(), splat(1.0), zero()});
+  s.overlap = rs - dist;
+  const V8 arm_i = ri - half * s.overlap, arm_j = rj - half * s.overlap;
+  const V8 mm = a.mass * b.mass;
+  s.v_rel = a.v - b.v - arm_i * cross(a.w, s.n) - arm_j * cross(b.w, s.n);
+  s.r_eff = ri * rj * recip(rs);
+  s.m_eff = mm * recip(a.mass + b.mass);
+  s.inv_m = (a.mass + b.mass) * recip(mm);
   V3 spring = load3(m, col.spring_in, c);
   const V3 f = paper_force(law, s, dt, spring);
-  // store_result() of forces.cpp, and the reaction on j.
   const V3 nxf = cross(s.n, f);
   store3(m, col.out.force, c, f);
-  store3(m, col.out.arm_cross, c, load1(g.arm_i, k) * nxf);
+  store3(m, col.out.arm_cross, c, arm_i * nxf);
   store3(m, col.out.spring, c, spring);
-  const V8 r_min = min(load(m, col.radius_i + c), load(m, col.radius_j + c));
   // IEEE: the step's largest ratio is compared with the limit, and equals
   // the scalar law's.
-  store(m, col.out.overlap_ratio + c, div_exact(s.overlap, r_min));
+  store(m, col.out.overlap_ratio + c, div_exact(s.overlap, min(ri, rj)));
   store3(m, reaction.force, c, -f);
-  store3(m, reaction.torque, c, -(load1(g.arm_j, k) * nxf));
+  store3(m, reaction.torque, c, -(arm_j * nxf));
 }
 
 M8 lanes(std::size_t c, std::size_t nc) {
@@ -221,14 +176,8 @@ void paper_pair_kernel_avx512(const contact::PaperParams& law, std::size_t nc, d
                               const double* records, const std::uint32_t* bi,
                               const std::uint32_t* bj, const PairColumns& col,
                               const ReactionColumns& reaction) {
-  Chunk g;
-  for (std::size_t c0 = 0; c0 < nc; c0 += kChunk) {
-    const std::size_t c1 = std::min(nc, c0 + kChunk);
-    for (std::size_t c = c0; c < c1; c += 8)
-      pair_geometry(lanes(c, nc), c, records, bi, bj, col, g, c - c0);
-    for (std::size_t c = c0; c < c1; c += 8)
-      pair_law(lanes(c, nc), c, law, dt, g, c - c0, col, reaction);
-  }
+  for (std::size_t c = 0; c < nc; c += 8)
+    eight_pairs(lanes(c, nc), c, law, dt, records, bi, bj, col, reaction);
 }
 
 }  // namespace demix::detail
