@@ -22,13 +22,14 @@ constexpr int kFacets = 3600;             // 0.1 degree facets: the wall as a cu
 constexpr double kLength = 0.05;          // m, along z
 constexpr double kG = 9.81;
 
-/// The tube as a body rotating about its axis at `omega` (rad/s), reached
-/// after `spin_up` (s) of uniform acceleration; planes close its ends.
-WallSet drum(double omega, double spin_up) {
+/// The tube of `facets` facets as a body rotating about its axis at `omega`
+/// (rad/s), reached after `spin_up` (s) of uniform acceleration; planes
+/// close its ends.
+WallSet drum(double omega, double spin_up, int facets = kFacets, const MeshOptions& options = {}) {
   Body b;
   b.name = "drum";
   auto shape = std::make_shared<BodyMesh>();
-  shape->mesh = test::tube(kCx, kCy, kR, 0.0, kLength, kFacets).mesh();
+  shape->mesh = test::tube(kCx, kCy, kR, 0.0, kLength, facets).mesh(options);
   b.shape = std::move(shape);
   b.motion.type = Motion::Type::kRotate;
   b.motion.axis = {0, 0, 1};
@@ -72,6 +73,14 @@ struct RollingSphere {
   }
 };
 
+/// What carrying one sphere up the wall gave.
+struct Carried {
+  double phi_eq = 0, phi_max = 0, t_max = 0, turn = 0, half_period = 0;  // rad, s
+  double worst_phi = 0;               ///< largest |phi - model| at the samples, rad
+  double friction = 0;                ///< largest friction / normal force
+  double slipped = 0, travelled = 0;  ///< m: the contact point against the wall's, and the wall
+};
+
 // A sphere at rest at the bottom of the drum, mu = 0.8, the drum accelerating
 // uniformly at alpha = 20 rad/s^2 for 0.75 s (one period of the sphere's
 // rolling oscillation). It is carried with the wall: its contact point moves
@@ -80,15 +89,13 @@ struct RollingSphere {
 // would rest, turning, in a drum accelerating forever) to about 2 phi_eq,
 // and comes back, as the rolling-without-slipping equation says. A single
 // sphere rolls: it is not carried up to the sliding angle atan(mu) like a
-// block. Measured (docs/validation.md, "Mesh bodies"): friction at most 0.13
-// of the normal force (mu = 0.8), the contact point's slip 0.4 % of the
-// wall's travel, phi within 0.8 % of its amplitude of the model's.
-TEST(MeshDrum, SphereOnTheWallIsCarriedWithoutSlipToItsAngleOfRest) {
+// block.
+Carried carry_one_sphere(const MeshOptions& options = {}) {
   constexpr double r = 0.01, alpha = 20.0, spin_up = 0.75, mu = 0.8;
   const double face = kR * std::cos(std::numbers::pi / kFacets);  // the bottom facet's distance
   Particles p;
   p.add(1, r, 700.0, {kCx, kCy - face + 0.999 * r, 0.5 * kLength}, {}, {});
-  Simulation sim(std::move(p), drum(alpha * spin_up, spin_up), config(mu));
+  Simulation sim(std::move(p), drum(alpha * spin_up, spin_up, kFacets, options), config(mu));
   sim.freeze_bodies(true);  // settle on the wall at rest
   for (int k = 0; k < 5000; ++k)
     sim.step();
@@ -97,7 +104,7 @@ TEST(MeshDrum, SphereOnTheWallIsCarriedWithoutSlipToItsAngleOfRest) {
   const double rho = kCy - sim.particles().x[0].y;  // the centre's distance from the axis
   const double m = sim.particles().mass[0], dt = sim.config().dt;
   const RollingSphere model{rho, face, alpha};
-  double friction = 0, slipped = 0, travelled = 0, worst_phi = 0, phi_max = 0, t_max = 0;
+  Carried c;
   const int steps = int(std::lround(spin_up / dt));
   for (int k = 1; k <= steps; ++k) {
     sim.step();
@@ -110,31 +117,58 @@ TEST(MeshDrum, SphereOnTheWallIsCarriedWithoutSlipToItsAngleOfRest) {
     const Vec3 contact = x + out * r;
     const Vec3 wall = cross(Vec3{0, 0, alpha * t}, contact - Vec3{kCx, kCy, 0});
     const Vec3 rel = s.v[0] + cross(s.w[0], out * r) - wall;
-    slipped += norm(rel - out * dot(rel, out)) * dt;
-    travelled += norm(wall) * dt;
+    c.slipped += norm(rel - out * dot(rel, out)) * dt;
+    c.travelled += norm(wall) * dt;
     // The wall's push (the force less gravity): normal and friction.
     const Vec3 push = s.force[0] - sim.config().gravity * m;
     const double normal = -dot(push, out);
-    friction = std::max(friction, norm(push + out * normal) / normal);
-    if (phi > phi_max) phi_max = phi, t_max = t;
-    if (k % 2500 == 0) worst_phi = std::max(worst_phi, std::abs(phi - model.phi_at(t)));
+    c.friction = std::max(c.friction, norm(push + out * normal) / normal);
+    if (phi > c.phi_max) c.phi_max = phi, c.t_max = t;
+    if (k % 2500 == 0) c.worst_phi = std::max(c.worst_phi, std::abs(phi - model.phi_at(t)));
   }
   // The model's turning point, a phi = g (1 - cos phi) with a = (2/5) alpha Rc.
-  const double phi_eq = std::asin(0.4 * alpha * face / kG), a = 0.4 * alpha * face;
-  double turn = 2.0 * phi_eq;
+  c.phi_eq = std::asin(0.4 * alpha * face / kG);
+  const double a = 0.4 * alpha * face;
+  c.turn = 2.0 * c.phi_eq;
   for (int it = 0; it < 50; ++it)
-    turn -= (a * turn - kG * (1 - std::cos(turn))) / (a - kG * std::sin(turn));
-  const double half_period = std::numbers::pi * std::sqrt(1.4 * rho / (kG * std::cos(phi_eq)));
+    c.turn -= (a * c.turn - kG * (1 - std::cos(c.turn))) / (a - kG * std::sin(c.turn));
+  c.half_period = std::numbers::pi * std::sqrt(1.4 * rho / (kG * std::cos(c.phi_eq)));
   std::printf(
-      "phi_eq %.6f rad; turning point %.6f rad at %.4f s (model %.6f rad, half a small "
-      "oscillation %.4f s); worst |phi - model| %.3g rad; friction / normal force at "
-      "most %.4f; slip %.3g m over the wall's %.3g m\n",
-      phi_eq, phi_max, t_max, turn, half_period, worst_phi, friction, slipped, travelled);
-  EXPECT_LT(friction, 0.25 * mu);           // far from sliding
-  EXPECT_LT(slipped, 0.01 * travelled);     // carried: it slips 1 % of the wall's travel at most
-  EXPECT_LT(worst_phi, 0.02 * turn);        // rolling without slipping, as the model
-  EXPECT_NEAR(phi_max, turn, 0.01 * turn);  // the turning point
-  EXPECT_NEAR(t_max, half_period, 0.02 * half_period);
+      "smooth angle %.3g rad: phi_eq %.6f rad; turning point %.6f rad at %.4f s (model %.6f "
+      "rad, half a small oscillation %.4f s); worst |phi - model| %.3g rad; friction / normal "
+      "force at most %.4f; slip %.3g m over the wall's %.3g m\n",
+      options.smooth_angle, c.phi_eq, c.phi_max, c.t_max, c.turn, c.half_period, c.worst_phi,
+      c.friction, c.slipped, c.travelled);
+  return c;
+}
+
+// Measured (docs/validation.md, "Mesh bodies"): friction at most 0.11 of the
+// normal force (mu = 0.8), the contact point's slip 0.016 % of the wall's
+// travel, phi within 0.09 % of its amplitude of the model's. The bounds are
+// 3 to 6 times those: the same test with every facet pushing on its own and
+// the spring lost at each crease (smooth_angle = 0) slips 0.34 % and strays
+// 0.8 %, and fails them.
+TEST(MeshDrum, SphereOnTheWallIsCarriedWithoutSlipToItsAngleOfRest) {
+  constexpr double mu = 0.8;
+  const Carried c = carry_one_sphere();
+  EXPECT_LT(c.friction, 0.25 * mu);                // far from sliding
+  EXPECT_LT(c.slipped, 0.001 * c.travelled);       // carried: 0.1 % of the wall's travel at most
+  EXPECT_LT(c.worst_phi, 0.005 * c.turn);          // rolling without slipping, as the model
+  EXPECT_NEAR(c.phi_max, c.turn, 0.005 * c.turn);  // the turning point
+  EXPECT_NEAR(c.t_max, c.half_period, 0.01 * c.half_period);
+}
+
+// The wall's 3600 facets are one smooth surface (docs/meshes.md, "A faceted
+// curved wall"): across each crease the sphere is pushed once and keeps its
+// spring. Without that rule (smooth_angle = 0) each crease pushes twice for
+// a while and the new facet's contact starts a new spring: the contact
+// point creeps, carried by the tangential damping alone.
+TEST(MeshDrum, SpringCrossesTheFacetsOfACurvedWall) {
+  MeshOptions faceted;
+  faceted.smooth_angle = 0.0;
+  const Carried smooth = carry_one_sphere(), creeping = carry_one_sphere(faceted);
+  EXPECT_GT(creeping.slipped, 0.002 * creeping.travelled);  // measured 0.34 %
+  EXPECT_LT(smooth.slipped, 0.1 * creeping.slipped);        // measured 1/20
 }
 
 /// Spheres of radii 5 and 6 mm on a lattice in the lower part of the drum

@@ -99,6 +99,7 @@ struct TriangleMesh::Builder {
   void classify_vertices();
   void build_chains();
   void fit_planes();
+  void join_smooth_surfaces();
 };
 
 void TriangleMesh::Builder::check_and_bound() {
@@ -473,6 +474,7 @@ TriangleMesh TriangleMesh::build(const TriangleSoup& soup, const MeshOptions& op
   b.classify_vertices();
   b.build_chains();
   b.fit_planes();
+  b.join_smooth_surfaces();
   return m;
 }
 
@@ -484,6 +486,35 @@ TriangleMesh TriangleMesh::from_indexed(const std::vector<Vec3>& vertices,
   for (const auto& t : tris)
     soup.triangles.push_back({vertices.at(t[0]), vertices.at(t[1]), vertices.at(t[2])});
   return build(soup, options, report);
+}
+
+// Union-find over the smooth creases; each surface takes its lowest patch's
+// number.
+void TriangleMesh::Builder::join_smooth_surfaces() {
+  m.smooth_angle_ = options.smooth_angle;
+  std::vector<std::uint32_t>& parent = m.surface_;
+  parent.resize(m.planes_.size());
+  for (std::uint32_t p = 0; p < parent.size(); ++p)
+    parent[p] = p;
+  const auto root = [&](std::uint32_t p) {
+    while (parent[p] != p)
+      p = parent[p] = parent[parent[p]];
+    return p;
+  };
+  for (std::uint32_t e = 0; e < m.edges_.size(); ++e) {
+    if (!m.smooth_crease(e)) continue;
+    ++report.smooth_creases;
+    const auto tris = m.edge_triangles(e);
+    std::uint32_t a = root(m.patch_[tris[0]]), b = root(m.patch_[tris[1]]);
+    if (a == b) continue;
+    if (b < a) std::swap(a, b);
+    parent[b] = a;  // the lower root stays: each surface is numbered by its lowest patch
+  }
+  std::vector<std::uint32_t> size(parent.size(), 0);
+  for (std::uint32_t p = 0; p < parent.size(); ++p)
+    ++size[parent[p] = root(p)];
+  for (std::uint32_t n : size)
+    report.smooth_surfaces += n >= 2;
 }
 
 MeshHit TriangleMesh::closest(std::uint32_t t, const Vec3& p) const {

@@ -37,6 +37,11 @@ struct MeshOptions {
   /// Triangles whose vertices lie within this times the diagonal of a common
   /// plane, joined by edges, form one flat patch.
   double flat_tolerance = 1e-7;
+  /// Concave creases whose faces turn by at most this (rad) are the facets
+  /// of a smooth curved surface (a drum's wall): across them a sphere is
+  /// pushed once, by the nearer face. 30 degrees, the feature angle of
+  /// VTK's vtkFeatureEdges and vtkPolyDataNormals.
+  double smooth_angle = 0.5235987755982988;
 };
 
 /// What building a mesh found and did.
@@ -50,6 +55,8 @@ struct MeshReport {
   std::size_t inconsistent_edges = 0;  ///< two triangles winding the edge the same way
   std::size_t patches = 0;
   std::size_t chains = 0;             ///< straight runs of non-flat edges (creases, rims)
+  std::size_t smooth_creases = 0;     ///< concave edges within MeshOptions::smooth_angle
+  std::size_t smooth_surfaces = 0;    ///< groups of patches joined by smooth creases, of 2 or more
   std::vector<std::string> warnings;  ///< one line each, naming the file
 };
 
@@ -163,6 +170,18 @@ class TriangleMesh {
   std::size_t chain_count() const { return chains_; }
   static constexpr std::uint32_t kNone = UINT32_MAX;
 
+  // Smooth surfaces: the patches joined by smooth creases (concave edges
+  // that turn by at most MeshOptions::smooth_angle), each numbered by its
+  // lowest patch. Two contacts on one smooth surface whose normals differ by
+  // at most that angle are one contact (mesh_contacts keeps the deeper).
+  std::uint32_t smooth_surface(std::uint32_t patch) const { return surface_[patch]; }
+  /// Edge e is a smooth crease.
+  bool smooth_crease(std::uint32_t e) const {
+    return edges_[e].kind == EdgeKind::kConcave && -edges_[e].angle <= smooth_angle_;
+  }
+  /// rad
+  double smooth_angle() const { return smooth_angle_; }
+
  private:
   struct Builder;
   std::vector<Vec3> vertices_;
@@ -175,6 +194,8 @@ class TriangleMesh {
   std::vector<VertexKind> vertex_kind_;
   std::vector<std::uint32_t> edge_chain_, vertex_chain_;
   std::size_t chains_ = 0;
+  std::vector<std::uint32_t> surface_;  ///< per patch
+  double smooth_angle_ = 0;
   BoundingBox bounds_;
   double weld_ = 0;
 };

@@ -91,6 +91,27 @@ bool better(const MeshContact& a, const MeshContact& b) {
   return a.triangle < b.triangle;
 }
 
+/// A contact on a smooth surface's side of the mesh: a face, a flat edge or
+/// vertex, a smooth crease, or a vertex whose non-flat edges all are.
+bool on_smooth_surface(const TriangleMesh& m, const MeshContact& c) {
+  switch (c.feature) {
+    case TriFeature::kFace:
+      return true;
+    case TriFeature::kEdge:
+      return m.edge(c.feature_id).kind == EdgeKind::kFlat || m.smooth_crease(c.feature_id);
+    case TriFeature::kVertex:
+      break;
+  }
+  const std::uint32_t v = c.feature_id;
+  if (m.vertex_kind(v) == VertexKind::kFlat) return true;
+  if (m.vertex_kind(v) != VertexKind::kConcave) return false;
+  for (std::uint32_t t : m.vertex_triangles(v))
+    for (std::uint32_t e : m.triangle_edges(t))
+      if (has_end(m.edge(e), v) && m.edge(e).kind != EdgeKind::kFlat && !m.smooth_crease(e))
+        return false;
+  return true;
+}
+
 }  // namespace
 
 std::size_t mesh_contacts(const TriangleMesh& mesh, const Vec3& centre, double radius,
@@ -130,6 +151,22 @@ std::size_t mesh_contacts(const TriangleMesh& mesh, const Vec3& centre, double r
     if (!(found[i].overlap > 0.0)) continue;
     for (std::size_t j = i + 1; j < found.size(); ++j)
       if (norm(found[j].point - found[i].point) <= weld) found[j].overlap = 0.0;
+  }
+  // Contacts on the facets of one smooth surface whose normals differ by at
+  // most its crease angle (the two faces of a drum's shallow crease) are one:
+  // the deeper is kept.
+  if (found.size() >= 2) {
+    const double cos_smooth = std::cos(mesh.smooth_angle());
+    for (std::size_t i = 0; i < found.size(); ++i) {
+      if (!(found[i].overlap > 0.0) || !on_smooth_surface(mesh, found[i])) continue;
+      const std::uint32_t surface = mesh.smooth_surface(mesh.patch_of(found[i].triangle));
+      for (std::size_t j = i + 1; j < found.size(); ++j)
+        if (found[j].overlap > 0.0 &&
+            mesh.smooth_surface(mesh.patch_of(found[j].triangle)) == surface &&
+            dot(found[i].normal, found[j].normal) >= cos_smooth &&
+            on_smooth_surface(mesh, found[j]))
+          found[j].overlap = 0.0;
+    }
   }
   std::sort(found.begin(), found.end(),
             [](const MeshContact& a, const MeshContact& b) { return a.key < b.key; });

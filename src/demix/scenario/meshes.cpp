@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <numbers>
 
 #include "demix/geometry/mesh_solid.hpp"
 #include "demix/io/stl.hpp"
@@ -35,7 +36,9 @@ void load_body_meshes(Scenario& sc) {
     StlOptions opt;
     opt.scale = b.mesh.scale;
     opt.offset = b.mesh.offset;
-    LoadedMesh lm = load_stl_mesh(b.mesh.file, opt);
+    MeshOptions mesh_options;
+    mesh_options.smooth_angle = b.mesh.smooth_angle;
+    LoadedMesh lm = load_stl_mesh(b.mesh.file, opt, mesh_options);
     auto shape = std::make_shared<BodyMesh>();
     shape->file = b.mesh.file;
     shape->binary = lm.binary;
@@ -80,10 +83,12 @@ std::vector<std::string> mesh_summaries(const Scenario& sc) {
     if (r.degenerate + r.duplicates > 0)
       dropped = fmt::format(", {} degenerate and {} repeated dropped", r.degenerate, r.duplicates);
     out.push_back(fmt::format(
-        "{}: {} ({}), {} triangles{}, {} vertices, {} flat patches, {}; box {} .. {} m; {}", b.name,
-        b.shape->file, b.shape->binary ? "binary" : "ASCII", m.triangle_count(), dropped,
-        m.vertex_count(), m.patch_count(), mesh_closure_name(mesh_closure(m)), vec(box.lo),
-        vec(box.hi), motion_summary(b.motion)));
+        "{}: {} ({}), {} triangles{}, {} vertices, {} flat patches, {} smooth surfaces ({} "
+        "creases within {:.3g} deg), {}; box {} .. {} m; {}",
+        b.name, b.shape->file, b.shape->binary ? "binary" : "ASCII", m.triangle_count(), dropped,
+        m.vertex_count(), m.patch_count(), r.smooth_surfaces, r.smooth_creases,
+        m.smooth_angle() * 180.0 / std::numbers::pi, mesh_closure_name(mesh_closure(m)),
+        vec(box.lo), vec(box.hi), motion_summary(b.motion)));
   }
   return out;
 }

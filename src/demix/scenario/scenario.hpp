@@ -158,6 +158,14 @@ void describe_mesh(V& v, S& m, bool given) {
                    .unit = "m",
                    .origin = kFromDemix,
                    .doc = "added to every vertex after scaling (the body frame)"});
+  v.key(m.smooth_angle,
+        {.name = "smooth_angle",
+         .unit = "rad",
+         .bounds = between(0.0, 1.5707963267948966, false, true),
+         .origin = kFromDemix,
+         .doc = "concave creases whose faces turn by at most this are facets of one smooth "
+                "surface: a sphere there is pushed once, by the nearer face (0.5236 = 30 deg, "
+                "VTK's feature angle; 0: every crease pushes once per face)"});
 }
 
 /// The keys of a rectangle of a body.
@@ -212,12 +220,14 @@ void describe_body(V& v, S& b, std::size_t k, const Bodies& bodies) {
   if (v.holds_string("mesh"))
     v.path(b.mesh.file, {.name = "mesh", .doc = "the STL file (scale 1, offset 0)"});
   else
-    v.table({.name = "mesh",
-             .used = has_mesh,
-             .doc = "a triangle mesh instead of rectangles: `\"x.stl\"` (relative to the "
-                    "scenario, ASCII or binary STL, metres) or `{ file, scale, offset }`; "
-                    "contacts by the mesh rule of docs/contact-laws.md"},
-            [&](auto& t) { describe_mesh(t, b.mesh, has_mesh); });
+    v.table(
+        {.name = "mesh",
+         .used = has_mesh,
+         .doc =
+             "a triangle mesh instead of rectangles: `\"x.stl\"` (relative to the "
+             "scenario, ASCII or binary STL, metres) or `{ file, scale, offset, smooth_angle }`; "
+             "contacts by the mesh rule of docs/contact-laws.md"},
+        [&](auto& t) { describe_mesh(t, b.mesh, has_mesh); });
   v.rule(!v.holds_string("mesh") || !b.mesh.file.empty(), "mesh", "must not be empty");
   v.table({.name = "motion",
            .doc = "the prescribed motion; its clock is the production run's "

@@ -116,6 +116,84 @@ TEST(MeshContact, ConcaveCreasePushesOncePerFace) {
   EXPECT_EQ(contacts(inside, {0.004, 0.0045, 0.0048}).size(), 3u);
 }
 
+TEST(MeshContact, ShallowCreaseOfACurvedWallPushesOnceByTheNearerFace) {
+  // A drum's wall of 64 facets (radius 0.1 m, axis z through the origin):
+  // its creases turn by 5.6 degrees, within the default smooth angle, so the
+  // whole wall is one smooth surface. A sphere near a crease overlaps both
+  // facets' planes; it is pushed once, by the nearer, as by the wall it
+  // stands for. With a smooth angle of 0 each facet pushes, as at any
+  // concave crease (the drum's end, ConcaveCreasePushesOncePerFace).
+  constexpr int kFacets = 64;
+  constexpr double kPi = 3.14159265358979323846, kWall = 0.1;
+  MeshReport report;
+  const TriangleMesh m = test::tube(0.0, 0.0, kWall, 0.0, 0.05, kFacets).mesh({}, &report);
+  ASSERT_EQ(m.patch_count(), std::size_t(kFacets));
+  EXPECT_EQ(report.smooth_creases, std::size_t(kFacets));
+  EXPECT_EQ(report.smooth_surfaces, 1u);
+  for (std::uint32_t p = 0; p < m.patch_count(); ++p)
+    EXPECT_EQ(m.smooth_surface(p), 0u);
+  MeshOptions every_face;
+  every_face.smooth_angle = 0.0;
+  const TriangleMesh faceted = test::tube(0.0, 0.0, kWall, 0.0, 0.05, kFacets).mesh(every_face);
+  // The crease between the facets centred at -pi/2 (the bottom) and -pi/2 +
+  // 2 pi / 64; the inward normals of the two facets.
+  const double crease = -0.5 * kPi + kPi / kFacets, half = kPi / kFacets;
+  const Vec3 n_bottom{0, 1, 0};
+  const Vec3 n_next{-std::sin(2 * half), std::cos(2 * half), 0};
+  const double apothem = kWall * std::cos(half);
+  const double h = 1e-4;  // each facet's overlap on the bisector, m
+  const double d = kWall - (kR - h) / std::cos(half);
+  for (double turn : {-2e-4, -1e-6, 1e-6, 2e-4}) {  // rad from the bisector
+    const double a = crease + turn;
+    const Vec3 c{d * std::cos(a), d * std::sin(a), 0.025};
+    // Each facet's plane is at distance apothem from the axis.
+    const double h_bottom = kR - (apothem - dot(c, -1.0 * n_bottom));
+    const double h_next = kR - (apothem - dot(c, -1.0 * n_next));
+    ASSERT_GT(h_bottom, 0.0);
+    ASSERT_GT(h_next, 0.0);
+    const auto all = mesh_contacts(faceted, c, kR, test::near(faceted, c, kR + kSkin));
+    ASSERT_EQ(all.size(), 2u) << turn;
+    const auto found = contacts(m, c);
+    ASSERT_EQ(found.size(), 1u) << turn;
+    const bool bottom = turn < 0.0;  // nearer the bottom facet
+    EXPECT_NEAR(found[0].overlap, bottom ? h_bottom : h_next, 1e-15);
+    EXPECT_EQ(found[0].overlap, std::max(all[0].overlap, all[1].overlap));
+    const Vec3 n = bottom ? n_bottom : n_next;
+    EXPECT_LT(norm(found[0].normal - n), 1e-14) << turn;
+    EXPECT_EQ(found[0].feature, TriFeature::kFace);
+  }
+  // Far from a crease the facet alone touches, with or without the rule.
+  const Vec3 mid{0.0, -(apothem - kR + h), 0.025};
+  ASSERT_EQ(contacts(m, mid).size(), 1u);
+  EXPECT_EQ(contacts(m, mid)[0].overlap,
+            mesh_contacts(faceted, mid, kR, test::all_triangles(faceted))[0].overlap);
+}
+
+TEST(MeshContact, ShallowCreasesOfATightCurveStillPushWhereTheNormalsDisagree) {
+  // A tube of 16 facets (creases of 22.5 degrees, one smooth surface) barely
+  // wider than the sphere, which sits low in it and overlaps the bottom
+  // facet and its neighbours out to 45 degrees. The facets within the smooth
+  // angle of the deepest contact (the bottom's) are its region and push
+  // once; those beyond it (+-45 degrees) push too, as separate contacts.
+  const double R = 0.0062;
+  const TriangleMesh m = test::tube(0.0, 0.0, R, -0.01, 0.01, 16).mesh();
+  const Vec3 c{0.0, -0.0016, 0.0};
+  const auto found = contacts(m, c);
+  ASSERT_EQ(found.size(), 3u);
+  std::vector<double> angles;
+  for (const MeshContact& f : found)
+    angles.push_back(std::atan2(f.normal.x, f.normal.y));
+  std::sort(angles.begin(), angles.end());
+  const double q = 0.25 * 3.14159265358979323846;
+  EXPECT_NEAR(angles[0], -q, 1e-12);
+  EXPECT_NEAR(angles[1], 0.0, 1e-12);
+  EXPECT_NEAR(angles[2], q, 1e-12);
+  MeshOptions every_face;
+  every_face.smooth_angle = 0.0;
+  const TriangleMesh faceted = test::tube(0.0, 0.0, R, -0.01, 0.01, 16).mesh(every_face);
+  EXPECT_EQ(mesh_contacts(faceted, c, kR, test::all_triangles(faceted)).size(), 5u);
+}
+
 TEST(MeshContact, ConvexEdgeAndCornerPushOnce) {
   // The box [0, 0.04]^3 in 3 x 3 grids: its corner (0.04, 0.04, 0.04), its
   // edges, faces. Beyond an edge or corner the push is from the closest
