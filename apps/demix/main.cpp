@@ -340,7 +340,14 @@ int main(int argc, char** argv) {
                  "validate: a scenario file is required\nRun with --help for more information.\n");
       return int(kExitBadInput);
     }
-    if (*validate_cmd) return validate(file, sets, validate_ranks);
+    if (*validate_cmd) {
+      // Under mpirun, rank 0 reports once, with the decomposition of the
+      // ranks it runs on unless --ranks says otherwise.
+      if (demix::parallel::rank() != 0) return 0;
+      if (validate_ranks == 0 && demix::parallel::ranks() > 1)
+        validate_ranks = demix::parallel::ranks();
+      return validate(file, sets, validate_ranks);
+    }
     if (*resume_cmd) return resume(resume_dir, opt);
     if (*paper_cmd) {
       paper.executable = fs_self();

@@ -30,6 +30,14 @@ KNOWN = {
 }
 
 
+# Scenarios too large to place twice in a test (validate, then run): checked
+# with fewer particles, every other key as written.
+FEWER = {
+    # 1.6 million spheres take minutes to place, more under the sanitizers.
+    "scenarios/bed-1.6M": ["--set", "particles.count=16000"],
+}
+
+
 def case_inputs(cases_dir):
     """(name, scenario, --set options) of each row of cases.txt."""
     with open(os.path.join(cases_dir, "cases.txt"), encoding="utf-8") as f:
@@ -86,7 +94,8 @@ def main():
     os.makedirs(scratch, exist_ok=True)
     inputs = list(case_inputs(cases_dir))
     for path in sorted(glob.glob(os.path.join(scenarios_dir, "*.toml"))):
-        inputs.append(("scenarios/" + os.path.basename(path)[:-5], path, []))
+        name = "scenarios/" + os.path.basename(path)[:-5]
+        inputs.append((name, path, FEWER.get(name, [])))
     for path in sorted(glob.glob(os.path.join(cases_dir, "agreement", "*.toml"))):
         inputs.append(("agreement/" + os.path.basename(path)[:-5], path, []))
     failures = []

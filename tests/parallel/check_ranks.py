@@ -222,10 +222,17 @@ def validate(work):
     for n in (1, 2, 3, 4):
         text = run([DEMIX, "validate", SCENARIO, *no_settling, "--ranks", str(n)]).stdout
         check_plan(xs, text, n)
+    # Under mpirun the report is printed once, by rank 0, with the
+    # decomposition of the ranks it runs on.
+    text = run([MPIRUN, "--oversubscribe", "-np", "2", DEMIX, "validate", SCENARIO,
+                *no_settling]).stdout
+    if len(HEAD_LINE.findall(text)) != 1:
+        fail(f"mpirun -np 2 demix validate: not one report:\n{text}")
+    check_plan(xs, text, 2)
     r = subprocess.run([DEMIX, "validate", SCENARIO, "--ranks", "0"], capture_output=True, text=True)
     if r.returncode != 2:
         fail(f"validate --ranks 0 exited {r.returncode}, not 2")
-    print("validate --ranks 1-4: the decomposition of the placed particles")
+    print("validate --ranks 1-4 and under mpirun -np 2: the decomposition of the placed particles")
 
 
 def kill_and_resume(work, ref):
