@@ -235,6 +235,32 @@ def validate(work):
     print("validate --ranks 1-4 and under mpirun -np 2: the decomposition of the placed particles")
 
 
+def kill_processes_writing(out):
+    """SIGKILLs every demix process whose command line names the folder out;
+    returns how many, once they are gone."""
+    pids = []
+    for pid in os.listdir("/proc"):
+        if not pid.isdigit() or int(pid) == os.getpid():
+            continue
+        try:
+            with open(f"/proc/{pid}/cmdline", "rb") as f:
+                args = f.read().split(b"\0")
+        except OSError:
+            continue
+        if args and os.path.basename(args[0]) == b"demix" and out.encode() in args:
+            pids.append(int(pid))
+    for pid in pids:
+        try:
+            os.kill(pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+    deadline = time.time() + 60
+    while time.time() < deadline and any(os.path.exists(f"/proc/{pid}/cmdline") and
+                                         open(f"/proc/{pid}/cmdline", "rb").read() for pid in pids):
+        time.sleep(0.01)
+    return len(pids)
+
+
 def kill_and_resume(work, ref):
     out = os.path.join(work, "killed")
     shutil.rmtree(out, ignore_errors=True)
@@ -262,8 +288,15 @@ def kill_and_resume(work, ref):
         time.sleep(0.02)
     if p.poll() is not None:
         fail(f"the run ended (exit {p.returncode}) before it could be killed")
+    # Every process of the run is killed: the ranks first, then mpirun. (Open
+    # MPI starts each rank in a session of its own, so killing mpirun's group
+    # alone leaves the ranks running to the end of the run, beside the
+    # resumed one.)
+    ranks = kill_processes_writing(out)
     os.killpg(p.pid, signal.SIGKILL)
     p.wait()
+    if ranks < 2:
+        fail(f"found {ranks} ranks of the run to kill, not 2")
     if os.path.exists(os.path.join(out, "summary.json")):
         fail("the killed run wrote summary.json")
     run([MPIRUN, "--oversubscribe", "-np", "3", DEMIX, "resume", out, "--quiet", "--threads", "1"])

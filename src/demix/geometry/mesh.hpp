@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cstdint>
+#include <numbers>
 #include <span>
 #include <string>
 #include <vector>
@@ -31,6 +32,9 @@ struct TriangleSoup {
   std::string where(std::size_t k) const;
 };
 
+/// The default of MeshOptions::smooth_angle, rad: 30 degrees.
+inline constexpr double kDefaultSmoothAngle = std::numbers::pi / 6.0;
+
 struct MeshOptions {
   /// Corners closer than this times the bounding-box diagonal are one vertex.
   double weld_tolerance = 1e-6;
@@ -41,7 +45,7 @@ struct MeshOptions {
   /// of a smooth curved surface (a drum's wall): across them a sphere is
   /// pushed once, by the nearer face. 30 degrees, the feature angle of
   /// VTK's vtkFeatureEdges and vtkPolyDataNormals.
-  double smooth_angle = 0.5235987755982988;
+  double smooth_angle = kDefaultSmoothAngle;
 };
 
 /// What building a mesh found and did.

@@ -40,7 +40,7 @@ struct MeshSource {
   std::string file;  ///< resolved path; empty: the body has no mesh
   double scale = 1.0;
   Vec3 offset;                               ///< m
-  double smooth_angle = 0.5235987755982988;  ///< rad (MeshOptions::smooth_angle)
+  double smooth_angle = kDefaultSmoothAngle;  ///< rad (MeshOptions::smooth_angle)
 };
 
 /// A rigid body made of rectangles or of a triangle mesh, moved by a
