@@ -144,10 +144,10 @@ Carried carry_one_sphere(const MeshOptions& options = {}) {
 
 // Measured (docs/validation.md, "Mesh bodies"): friction at most 0.11 of the
 // normal force (mu = 0.8), the contact point's slip 0.016 % of the wall's
-// travel, phi within 0.09 % of its amplitude of the model's. The bounds are
-// 3 to 6 times those: the same test with every facet pushing on its own and
-// the spring lost at each crease (smooth_angle = 0) slips 0.34 % and strays
-// 0.8 %, and fails them.
+// travel, phi within 0.09 % of its amplitude of the model's, the turning
+// point within 0.07 % of the model's. The bounds are 5 to 7 times those: the
+// same test with every facet pushing on its own and the spring lost at each
+// crease (smooth_angle = 0) slips 0.34 % and strays 0.8 %, and fails them.
 TEST(MeshDrum, SphereOnTheWallIsCarriedWithoutSlipToItsAngleOfRest) {
   constexpr double mu = 0.8;
   const Carried c = carry_one_sphere();
