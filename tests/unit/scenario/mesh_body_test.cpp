@@ -2,8 +2,11 @@
 // the echo, and the rotate motion's keys.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
+#include <string>
 
 #include "demix/core/error.hpp"
 #include "demix/scenario/meshes.hpp"
@@ -16,9 +19,13 @@ namespace {
 namespace fs = std::filesystem;
 
 /// A folder with tri.stl: two triangles of a square in y = 0.05 (mm), and a
-/// degenerate one (three collinear corners) in between.
+/// degenerate one (three collinear corners) in between. One per test and
+/// process: ctest runs these tests side by side, and each removes its own.
 struct MeshFolder {
-  fs::path dir = fs::temp_directory_path() / fs::path("demix_mesh_body_test");
+  fs::path dir = fs::temp_directory_path() /
+                 ("demix_mesh_body_" +
+                  std::string(testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
+                  std::to_string(::getpid()));
   MeshFolder() {
     fs::create_directories(dir);
     std::ofstream f(dir / "tri.stl");
