@@ -254,9 +254,14 @@ def kill_processes_writing(out):
             os.kill(pid, signal.SIGKILL)
         except ProcessLookupError:
             pass
+    def running(pid):  # a killed process reads as an empty command line until reaped
+        try:
+            with open(f"/proc/{pid}/cmdline", "rb") as f:
+                return bool(f.read())
+        except OSError:
+            return False
     deadline = time.time() + 60
-    while time.time() < deadline and any(os.path.exists(f"/proc/{pid}/cmdline") and
-                                         open(f"/proc/{pid}/cmdline", "rb").read() for pid in pids):
+    while time.time() < deadline and any(running(pid) for pid in pids):
         time.sleep(0.01)
     return len(pids)
 

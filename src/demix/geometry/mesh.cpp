@@ -6,6 +6,7 @@
 #include <cmath>
 #include <deque>
 #include <map>
+#include <numeric>
 #include <tuple>
 #include <unordered_map>
 
@@ -38,6 +39,27 @@ bool walks(const std::array<std::uint32_t, 3>& t, std::uint32_t a, std::uint32_t
     if (t[k] == a && t[(k + 1) % 3] == b) return true;
   return false;
 }
+
+/// Union-find over 0 .. n-1, path halving; a set's root is its lowest member.
+class DisjointSets {
+ public:
+  explicit DisjointSets(std::size_t n) : parent_(n) {
+    std::iota(parent_.begin(), parent_.end(), std::uint32_t(0));
+  }
+  std::uint32_t root(std::uint32_t x) {
+    while (parent_[x] != x)
+      x = parent_[x] = parent_[parent_[x]];
+    return x;
+  }
+  void join(std::uint32_t a, std::uint32_t b) {
+    a = root(a), b = root(b);
+    if (b < a) std::swap(a, b);
+    parent_[b] = a;
+  }
+
+ private:
+  std::vector<std::uint32_t> parent_;
+};
 
 }  // namespace
 
@@ -377,14 +399,7 @@ void TriangleMesh::Builder::classify_vertices() {
 void TriangleMesh::Builder::build_chains() {
   const double flat = options.flat_tolerance * norm(m.bounds_.hi - m.bounds_.lo);
   const std::uint32_t none = TriangleMesh::kNone;
-  std::vector<std::uint32_t> parent(m.edges_.size());
-  for (std::uint32_t e = 0; e < parent.size(); ++e)
-    parent[e] = e;
-  const auto root = [&](std::uint32_t e) {
-    while (parent[e] != e)
-      e = parent[e] = parent[parent[e]];
-    return e;
-  };
+  DisjointSets runs(m.edges_.size());
   const auto patches = [&](std::span<const std::uint32_t> tris) {
     std::array<std::uint32_t, 2> p{none, none};
     for (std::uint32_t t : tris) {
@@ -419,14 +434,14 @@ void TriangleMesh::Builder::build_chains() {
     const Vec3 x0 = m.vertices_[a.v[0]], d = m.vertices_[a.v[1]] - x0;
     const Vec3 far = m.vertices_[b.v[0] == v ? b.v[1] : b.v[0]];
     if (!(norm(cross(d, far - x0)) <= flat * norm(d))) continue;
-    parent[root(run[1])] = root(run[0]);
+    runs.join(run[0], run[1]);
     joined[v] = run;
   }
   m.edge_chain_.assign(m.edges_.size(), none);
   std::vector<std::uint32_t> number(m.edges_.size(), none);
   for (std::uint32_t e = 0; e < m.edges_.size(); ++e) {  // ascending: numbered by lowest edge
     if (m.edges_[e].kind == EdgeKind::kFlat) continue;
-    const std::uint32_t r = root(e);
+    const std::uint32_t r = runs.root(e);
     if (number[r] == none) number[r] = std::uint32_t(m.chains_++);
     m.edge_chain_[e] = number[r];
   }
@@ -492,27 +507,17 @@ TriangleMesh TriangleMesh::from_indexed(const std::vector<Vec3>& vertices,
 // number.
 void TriangleMesh::Builder::join_smooth_surfaces() {
   m.smooth_angle_ = options.smooth_angle;
-  std::vector<std::uint32_t>& parent = m.surface_;
-  parent.resize(m.planes_.size());
-  for (std::uint32_t p = 0; p < parent.size(); ++p)
-    parent[p] = p;
-  const auto root = [&](std::uint32_t p) {
-    while (parent[p] != p)
-      p = parent[p] = parent[parent[p]];
-    return p;
-  };
+  DisjointSets surfaces(m.planes_.size());
   for (std::uint32_t e = 0; e < m.edges_.size(); ++e) {
     if (!m.smooth_crease(e)) continue;
     ++report.smooth_creases;
     const auto tris = m.edge_triangles(e);
-    std::uint32_t a = root(m.patch_[tris[0]]), b = root(m.patch_[tris[1]]);
-    if (a == b) continue;
-    if (b < a) std::swap(a, b);
-    parent[b] = a;  // the lower root stays: each surface is numbered by its lowest patch
+    surfaces.join(m.patch_[tris[0]], m.patch_[tris[1]]);
   }
-  std::vector<std::uint32_t> size(parent.size(), 0);
-  for (std::uint32_t p = 0; p < parent.size(); ++p)
-    ++size[parent[p] = root(p)];
+  m.surface_.resize(m.planes_.size());
+  std::vector<std::uint32_t> size(m.planes_.size(), 0);
+  for (std::uint32_t p = 0; p < m.surface_.size(); ++p)
+    ++size[m.surface_[p] = surfaces.root(p)];
   for (std::uint32_t n : size)
     report.smooth_surfaces += n >= 2;
 }
