@@ -15,9 +15,10 @@ identical   the same run under mpirun -np RANKS with THREADS threads per
             summary.json's measures equal; summary.json reports the ranks and
             threads, and new cuts (particles crossed the boundaries and
             migrated at the rebuilds until the ranks were unbalanced)
-resume      the run under 2 ranks, killed (SIGKILL, every process) once it
-            has written a checkpoint of the production, resumed under 3
-            ranks: byte-identical to the reference
+resume      the run under 2 ranks, once it has written a checkpoint of the
+            production: a resume beside its ranks is refused (exit 2, the
+            folder is claimed); then killed (SIGKILL, every process) and
+            resumed under 3 ranks: byte-identical to the reference
 drum        scenarios/drum.toml (a rotating STL mesh), reduced (DRUM_SETS),
             serially and under 2 ranks: every output byte-identical
 validate    demix validate --ranks N (1-4) reports the decomposition of the
@@ -235,9 +236,8 @@ def validate(work):
     print("validate --ranks 1-4 and under mpirun -np 2: the decomposition of the placed particles")
 
 
-def kill_processes_writing(out):
-    """SIGKILLs every demix process whose command line names the folder out;
-    returns how many, once they are gone."""
+def processes_writing(out):
+    """The pids of the demix processes whose command line names the folder out."""
     pids = []
     for pid in os.listdir("/proc"):
         if not pid.isdigit() or int(pid) == os.getpid():
@@ -249,11 +249,20 @@ def kill_processes_writing(out):
             continue
         if args and os.path.basename(args[0]) == b"demix" and out.encode() in args:
             pids.append(int(pid))
+    return pids
+
+
+def signal_all(pids, sig):
     for pid in pids:
         try:
-            os.kill(pid, signal.SIGKILL)
+            os.kill(pid, sig)
         except ProcessLookupError:
             pass
+
+
+def kill_and_wait(pids):
+    """SIGKILLs the processes; returns once they are gone."""
+    signal_all(pids, signal.SIGKILL)
     def running(pid):  # a killed process reads as an empty command line until reaped
         try:
             with open(f"/proc/{pid}/cmdline", "rb") as f:
@@ -263,7 +272,6 @@ def kill_processes_writing(out):
     deadline = time.time() + 60
     while time.time() < deadline and any(running(pid) for pid in pids):
         time.sleep(0.01)
-    return len(pids)
 
 
 def kill_and_resume(work, ref):
@@ -293,15 +301,25 @@ def kill_and_resume(work, ref):
         time.sleep(0.02)
     if p.poll() is not None:
         fail(f"the run ended (exit {p.returncode}) before it could be killed")
+    ranks = processes_writing(out)
+    if len(ranks) < 2:
+        fail(f"found {len(ranks)} ranks of the run, not 2")
+    # While the ranks go (held still here, so that they cannot end first),
+    # rank 0 claims the folder: a resume is refused.
+    signal_all(ranks, signal.SIGSTOP)
+    try:
+        r = subprocess.run([MPIRUN, "--oversubscribe", "-np", "2", DEMIX, "resume", out, "--quiet",
+                            "--threads", "1"], capture_output=True, text=True, timeout=300)
+    finally:
+        signal_all(ranks, signal.SIGCONT)
+    if r.returncode != 2 or "another demix process is working in this folder" not in r.stderr:
+        fail(f"a resume beside the running ranks: exit {r.returncode}: {r.stderr}")
     # Every process of the run is killed: the ranks first, then mpirun. (Open
     # MPI starts each rank in a session of its own, so killing mpirun's group
-    # alone leaves the ranks running to the end of the run, beside the
-    # resumed one.)
-    ranks = kill_processes_writing(out)
+    # alone leaves the ranks running to the end of the run.)
+    kill_and_wait(ranks)
     os.killpg(p.pid, signal.SIGKILL)
     p.wait()
-    if ranks < 2:
-        fail(f"found {ranks} ranks of the run to kill, not 2")
     if os.path.exists(os.path.join(out, "summary.json")):
         fail("the killed run wrote summary.json")
     run([MPIRUN, "--oversubscribe", "-np", "3", DEMIX, "resume", out, "--quiet", "--threads", "1"])

@@ -183,7 +183,7 @@ def stop_with_sigint(demix, out, restarted):
     while not os.path.exists(checkpoint) and p.poll() is None and time.monotonic() - t0 < 120:
         time.sleep(0.01)
     r = subprocess.run([demix, "paper", "--out", out, "--resume"], capture_output=True, text=True)
-    check(r.returncode == 2 and "another demix paper" in r.stderr,
+    check(r.returncode == 2 and "another demix process" in r.stderr and "demix paper" in r.stderr,
           f"a second demix paper in a busy folder: exit {r.returncode}: {r.stderr}")
     p.send_signal(signal.SIGINT)
     _, err = p.communicate(timeout=300)

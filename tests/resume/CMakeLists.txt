@@ -1,11 +1,12 @@
 # Runs that stop, are killed, blow up or cannot write, through the real demix
 # binary (run_safety.py): kill/resume at random moments, SIGINT and SIGTERM,
-# damaged checkpoints, blow-up, existing outputs, full and read-only disks.
+# damaged checkpoints, blow-up, existing outputs, a busy folder, full and
+# read-only disks.
 if(NOT DEMIX_PYTHON3)
   message(WARNING "python3 not found: the run-safety tests are not run")
   return()
 endif()
-foreach(test kill sigint sigterm damaged blowup existing devfull tinyfs mesh)
+foreach(test kill sigint sigterm damaged blowup existing busy devfull tinyfs mesh)
   add_test(NAME run_safety.${test}
            COMMAND ${DEMIX_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/run_safety.py $<TARGET_FILE:demix>
                    ${CMAKE_CURRENT_BINARY_DIR}/work ${test})

@@ -18,6 +18,9 @@ TEST is one of:
             good checkpoint kept, no summary.json
   existing  a folder holding a run is refused without --overwrite; other files
             in it survive --overwrite
+  busy      while a run writes its folder, a second run there (--overwrite
+            included) and a resume are refused (exit 2) and the first ends
+            unharmed, identical to an uninterrupted run
   devfull   outputs that cannot be written (ENOSPC through /dev/full): a clear
             message, non-zero exit, no file under a final name
   tinyfs    a 64 KiB tmpfs fills up mid-run, and a read-only one (skipped, exit
@@ -350,6 +353,37 @@ def test_existing():
     print("refused: " + r.stderr.strip())
 
 
+def test_busy():
+    ref, _ = reference()
+    out = os.path.join(WORK, "busy")
+    shutil.rmtree(out, ignore_errors=True)
+    p = start("run", SCENARIO, "--out", out, "--quiet", "--threads", "1")
+    checkpoint = os.path.join(out, "checkpoint.bin")
+    t0 = time.monotonic()
+    while not os.path.exists(checkpoint) and p.poll() is None and time.monotonic() - t0 < 120:
+        time.sleep(0.005)
+    if p.poll() is not None:
+        fail(f"the run ended before its first checkpoint: exit {p.returncode}")
+    # Held still (a stopped process keeps its claim), so that the run cannot
+    # end before the two others have tried.
+    p.send_signal(signal.SIGSTOP)
+    try:
+        tries = {"a second run with --overwrite": demix("run", SCENARIO, "--out", out, "--quiet",
+                                                         "--overwrite", "--threads", "1"),
+                 "a resume": demix("resume", out, "--quiet", "--threads", "1")}
+    finally:
+        p.send_signal(signal.SIGCONT)
+    for what, r in tries.items():
+        if r.returncode != 2 or "another demix process is working in this folder" not in r.stderr \
+                or out not in r.stderr:
+            fail(f"{what} in a busy folder: exit {r.returncode}: {r.stderr}")
+    _, err = p.communicate(timeout=600)
+    if p.returncode != 0:
+        fail(f"the first run, after the refused ones: exit {p.returncode}: {err}")
+    same_as_reference(ref, out)
+    print("refused: " + tries["a resume"].stderr.strip())
+
+
 def test_devfull():
     ref, _ = reference()
     for victim in ("summary.json.tmp", "timeseries.csv.part", "checkpoint.bin.tmp",
@@ -436,7 +470,7 @@ def test_mesh():
 
 TESTS = {"kill": test_kill, "sigint": lambda: test_signal(signal.SIGINT, 130),
          "sigterm": lambda: test_signal(signal.SIGTERM, 143), "damaged": test_damaged,
-         "blowup": test_blowup, "existing": test_existing, "devfull": test_devfull,
+         "blowup": test_blowup, "existing": test_existing, "busy": test_busy, "devfull": test_devfull,
          "tinyfs": test_tinyfs, "mesh": test_mesh}
 
 if __name__ == "__main__":

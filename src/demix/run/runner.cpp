@@ -19,6 +19,7 @@
 #include "demix/core/error.hpp"
 #include "demix/engine/simulation.hpp"
 #include "demix/io/atomic_file.hpp"
+#include "demix/io/folder_lock.hpp"
 #include "demix/io/particle_csv.hpp"
 #include "demix/io/progress.hpp"
 #include "demix/io/vtk.hpp"
@@ -41,12 +42,19 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 using Phase = RunProgress::Phase;
 
-/// The folder for the run's outputs; an earlier run there is refused unless
-/// overwriting was asked for.
-void prepare_output_dir(const std::string& dir, bool overwrite) {
+/// What may hold a run's folder, for the message that refuses a second one.
+constexpr const char* kRunFolderHolder =
+    "a run or a resume of it; the ranks of a killed mpirun go on to the run's end";
+
+/// The folder for the run's outputs, claimed for this process; an earlier run
+/// there is refused unless overwriting was asked for.
+FolderLock prepare_output_dir(const std::string& dir, bool overwrite) {
   std::error_code ec;
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
     throw RunError(fmt::format("output folder {} exists and is not a folder", dir), kExitBadInput);
+  fs::create_directories(dir, ec);
+  if (ec) throw RunError(fmt::format("cannot create the output folder {}: {}", dir, ec.message()));
+  FolderLock claim(dir, kRunFolderHolder);
   for (const char* f : {"summary.json", "timeseries.csv", "timeseries.csv.part",
                         "particles_initial.csv", kCheckpointFile}) {
     if (!fs::exists(fs::path(dir) / f, ec)) continue;
@@ -61,8 +69,7 @@ void prepare_output_dir(const std::string& dir, bool overwrite) {
     if (f == std::string_view("summary.json") || f == std::string_view(kCheckpointFile))
       fs::remove(fs::path(dir) / f, ec);
   }
-  fs::create_directories(dir, ec);
-  if (ec) throw RunError(fmt::format("cannot create the output folder {}: {}", dir, ec.message()));
+  return claim;
 }
 
 /// Wall-clock seconds of a part of the run over all its sessions: what the
@@ -145,8 +152,9 @@ class Run {
   const Scenario& sc_;
   const RunOptions& opt_;
   const std::string dir_;
-  const bool show_;  ///< the progress display
-  WallTime wall_;    ///< of the whole run
+  FolderLock claim_;  ///< on dir_, from create_folder or restore to the end
+  const bool show_;   ///< the progress display
+  WallTime wall_;     ///< of the whole run
   WallTime phase_wall_;
   const Derived d_;
   Simulation sim_;
@@ -204,7 +212,7 @@ Run::Run(const Scenario& sc, const RunOptions& opt, Prepared prepared)
 }
 
 void Run::create_folder() {
-  prepare_output_dir(dir_, opt_.overwrite);
+  claim_ = prepare_output_dir(dir_, opt_.overwrite);
   // An earlier run's phase-locked rows must not stand beside this run's
   // outputs (this run may have no period).
   std::error_code ec;
@@ -217,6 +225,11 @@ void Run::open_vtk() {
 }
 
 void Run::restore(Checkpoint&& c) {
+  claim_ = FolderLock(dir_, kRunFolderHolder);
+  std::error_code ec;
+  if (fs::exists(path("summary.json"), ec))  // the other process finished it meanwhile
+    throw RunError(fmt::format("{}: the run is complete (summary.json exists)", dir_),
+                   kExitBadInput);
   if (c.derived_fingerprint != derived_fingerprint(d_))
     throw InputError(fmt::format(
         "{}: the scenario no longer resolves to the run's values (dt, stiffness, particles): "

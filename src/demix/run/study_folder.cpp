@@ -1,12 +1,7 @@
 #include "demix/run/study_folder.hpp"
 
-#include <fcntl.h>
 #include <fmt/format.h>
-#include <sys/file.h>
-#include <unistd.h>
 
-#include <cerrno>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -273,21 +268,23 @@ StudyLock::StudyLock(const StudyRequest& opt) {
     throw InputError(fmt::format("{}: no study to resume (no such folder)", opt.out_dir));
   created_ = fs::create_directories(opt.out_dir, ec);
   dir_ = opt.out_dir;
-  fd_ = ::open(opt.out_dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (fd_ < 0)
-    throw RunError(fmt::format("cannot open the folder {}: {}", opt.out_dir,
-                               ec ? ec.message() : std::strerror(errno)));
-  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-    ::close(fd_);
-    throw InputError(fmt::format("{}: another demix paper or demix sweep is working in this folder",
-                                 opt.out_dir));
+  if (ec) throw RunError(fmt::format("cannot create the folder {}: {}", opt.out_dir, ec.message()));
+  try {
+    claim_ = FolderLock(opt.out_dir, "a demix paper or demix sweep");
+  } catch (...) {
+    remove_if_created();
+    throw;
   }
 }
 
-StudyLock::~StudyLock() {
-  if (fd_ >= 0) ::close(fd_);
+void StudyLock::remove_if_created() const {
   std::error_code ec;
   if (created_ && fs::is_empty(dir_, ec)) fs::remove(dir_, ec);
+}
+
+StudyLock::~StudyLock() {
+  claim_ = FolderLock();  // released before the folder may go
+  remove_if_created();
 }
 
 }  // namespace demix

@@ -7,6 +7,7 @@
 #include <map>
 #include <string>
 
+#include "demix/io/folder_lock.hpp"
 #include "demix/run/sweep.hpp"
 
 namespace demix {
@@ -48,8 +49,8 @@ struct StudyPlan {
 /// refuses (another study's options, a foreign folder, a changed scenario...).
 StudyPlan plan_study(const StudyRequest& req);
 
-/// One study at a time in a folder: an exclusive lock on the folder
-/// (created if need be), held while this object lives. A folder it created
+/// One study at a time in a folder: an exclusive claim on the folder
+/// (created if need be; io/folder_lock.hpp), held while this object lives. A folder it created
 /// and nothing was written into (the study was refused) goes again.
 class StudyLock {
  public:
@@ -59,9 +60,10 @@ class StudyLock {
   StudyLock& operator=(const StudyLock&) = delete;
 
  private:
+  void remove_if_created() const;
   std::string dir_;
   bool created_ = false;
-  int fd_ = -1;
+  FolderLock claim_;
 };
 
 }  // namespace demix
