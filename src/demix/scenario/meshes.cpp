@@ -27,6 +27,11 @@ BoundingBox world_box(const TriangleMesh& m, const Pose& pose) {
   return b;
 }
 
+/// "1 flat patch", "2 flat patches".
+std::string count_of(std::size_t n, const char* one, const char* many) {
+  return fmt::format("{} {}", n, n == 1 ? one : many);
+}
+
 }  // namespace
 
 void load_body_meshes(Scenario& sc) {
@@ -82,13 +87,16 @@ std::vector<std::string> mesh_summaries(const Scenario& sc) {
     std::string dropped;
     if (r.degenerate + r.duplicates > 0)
       dropped = fmt::format(", {} degenerate and {} repeated dropped", r.degenerate, r.duplicates);
-    out.push_back(fmt::format(
-        "{}: {} ({}), {} triangles{}, {} vertices, {} flat patches, {} smooth surfaces ({} "
-        "creases within {:.3g} deg), {}; box {} .. {} m; {}",
-        b.name, b.shape->file, b.shape->binary ? "binary" : "ASCII", m.triangle_count(), dropped,
-        m.vertex_count(), m.patch_count(), r.smooth_surfaces, r.smooth_creases,
-        m.smooth_angle() * 180.0 / std::numbers::pi, mesh_closure_name(mesh_closure(m)),
-        vec(box.lo), vec(box.hi), motion_summary(b.motion)));
+    out.push_back(
+        fmt::format("{}: {} ({}), {}{}, {}, {}, {} ({} within {:.3g} deg), {}; box {} .. {} m; {}",
+                    b.name, b.shape->file, b.shape->binary ? "binary" : "ASCII",
+                    count_of(m.triangle_count(), "triangle", "triangles"), dropped,
+                    count_of(m.vertex_count(), "vertex", "vertices"),
+                    count_of(m.patch_count(), "flat patch", "flat patches"),
+                    count_of(r.smooth_surfaces, "smooth surface", "smooth surfaces"),
+                    count_of(r.smooth_creases, "crease", "creases"),
+                    m.smooth_angle() * 180.0 / std::numbers::pi, mesh_closure_name(mesh_closure(m)),
+                    vec(box.lo), vec(box.hi), motion_summary(b.motion)));
   }
   return out;
 }
