@@ -183,7 +183,7 @@ std::pair<CLI::Option*, CLI::Option*> add_study_options(CLI::App* cmd, StudyRequ
   CLI::Option* seeds =
       cmd->add_option("--seeds", req.study.seeds,
                       "Realisations per run, with simulation.seed = seed + 0, 1, ... (default 1: "
-                      "the scenario's seed)")
+                      "the scenario's seed); more than a study's own add seeds to it")
           ->check(CLI::Range(1, 100000));
   CLI::Option* sets = cmd->add_option("--set", req.study.overrides,
                                       "Override a scenario key in every run (repeatable)")

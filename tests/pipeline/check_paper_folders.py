@@ -2,7 +2,7 @@
 """What `demix paper` does with the folder it is given, checked without running
 a study: a complete study is left alone (exit 0, where the report is, nothing
 touched); a foreign folder, another study's, one without recorded options,
-contradicting options (--seeds among them), a changed scenario, a bad --set
+contradicting options (fewer --seeds among them), a changed scenario, a bad --set
 and a `demix sweep` folder are refused (exit 2, a short message naming the
 folder, nothing touched); an older demix's study.json (no seeds recorded) is
 a one-seed study; and `make paper` never passes --overwrite.
@@ -81,9 +81,9 @@ def complete_study(folder, scenario, quick, sets, fingerprint=None, more=None):
 
 
 def check_seeds(scenario):
-    """A complete two-seed study: the same options are complete; other
-    --seeds (none is --seeds 1) are refused; a sweep's folder is not a
-    paper's and the other way round."""
+    """A complete two-seed study: the same options are complete; fewer
+    --seeds (none is --seeds 1) are refused (more grow it: the pipeline
+    test); a sweep's folder is not a paper's and the other way round."""
     folder = os.path.join(WORK, "seeds")
     sets = ["particles.count=300"]
     complete_study(folder, scenario, True, sets, more={"command": "paper", "seeds": 2, "vary": []})
@@ -96,8 +96,8 @@ def check_seeds(scenario):
         check(tree(folder) == before, f"complete two-seed study, {args}: the folder changed")
     refused(folder, ["--scenario", scenario, "--quick", "--set", sets[0]],
             [folder, "--seeds 1 (the study's: --seeds 2)"], "no --seeds on a two-seed study")
-    refused(folder, ["--resume", "--seeds", "3"], [folder, "--seeds 3 (the study's: --seeds 2)"],
-            "--resume --seeds 3 on a two-seed study")
+    refused(folder, ["--resume", "--seeds", "1"], [folder, "--seeds 1 (the study's: --seeds 2)"],
+            "--resume --seeds 1 on a two-seed study")
     before = tree(folder)
     r = subprocess.run([DEMIX, "sweep", "--out", folder, "--resume"], capture_output=True,
                        text=True, timeout=120)

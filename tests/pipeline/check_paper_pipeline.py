@@ -22,7 +22,9 @@ stopped by a SIGINT; then resumed with `demix paper --resume` and no options:
 every run's particles_final.csv and timeseries.csv are byte-identical to
 those of seed 0 of the uninterrupted two-seed study (the same seed, 42), and
 study.json's wall time is the sum of the three sessions'. Typed again on the
-complete study, `demix paper` says so and changes nothing.
+complete study, `demix paper` says so and changes nothing. Grown to two
+seeds (`--resume --seeds 2`), it keeps its runs as seed 0, runs seed 1 only,
+and is then the two-seed study: the same runs, claims.json and sweep.json.
 """
 import csv
 import json
@@ -247,7 +249,68 @@ def check_kill_and_resume(demix, reference):
     print(f"kill/resume: state at the kill {state}; {restarted} restarted, {sorted(initial)} "
           f"resumed; sessions {t1:.1f} + {t2:.1f} + {t3:.1f} s, study.json "
           f"{study['wall_seconds']:.1f} s")
+    check_grown(demix, reference, out, study)
     shutil.rmtree(out, ignore_errors=True)
+
+
+def untimed_sweep(out):
+    """sweep.json without the measures that time the runs (wall seconds,
+    rates, the thread tuner's switches), which differ from run to run."""
+    timing = ("wall_seconds", "particle_steps_per_second", "thread_choice.switches")
+    def strip(v):
+        if isinstance(v, dict):
+            return {k: strip(x) for k, x in v.items() if not k.endswith(timing)}
+        if isinstance(v, list):
+            return [strip(x) for x in v]
+        return v
+    with open(os.path.join(out, "sweep.json")) as f:
+        return strip(json.load(f))
+
+
+def check_grown(demix, reference, out, one_seed):
+    """The complete one-seed study grown to two seeds (--resume --seeds 2):
+    its runs move to seed0 untouched and only seed 1's run, and the study is
+    then the uninterrupted two-seed one: the same runs, claims.json and
+    sweep.json. Fewer seeds than the study's are refused."""
+    finals = {m: os.stat(os.path.join(out, m, "particles_final.csv")).st_mtime_ns for m in RUNS}
+    r = subprocess.run([demix, "paper", "--out", out, "--resume", "--seeds", str(SEEDS)],
+                       capture_output=True, text=True)
+    check(r.returncode == 0 and "from --seeds 1 to --seeds 2" in r.stdout
+          and "3 of 6 runs to do" in r.stdout,
+          f"--resume --seeds {SEEDS} on a one-seed study: exit {r.returncode}: {r.stdout} "
+          f"{r.stderr}")
+    for m in RUNS:
+        check(not os.path.exists(os.path.join(out, m, "summary.json"))
+              and not os.path.exists(os.path.join(out, m + ".seeds")),
+              f"grown: {m} is not only the seeds' folders")
+        check(os.stat(os.path.join(out, m, "seed0", "particles_final.csv")).st_mtime_ns
+              == finals[m], f"grown: {m}'s run was run again, not kept")
+        for k in range(SEEDS):
+            for f in ("particles_final.csv", "timeseries.csv", "phase_locked.csv"):
+                a = read_bytes(os.path.join(reference, m, f"seed{k}", f))
+                b = read_bytes(os.path.join(out, m, f"seed{k}", f))
+                check(a is not None and a == b, f"grown: {m}/seed{k}/{f} differs from the "
+                                                f"two-seed study's")
+            check(os.path.isfile(os.path.join(out, "logs", f"{m}_seed{k}.log")),
+                  f"grown: no log {m}_seed{k}.log")
+        with open(os.path.join(out, m, "seed0", "summary.json")) as f:
+            moved = json.load(f)["scenario"]["output"]["dir"]
+        check(os.path.abspath(moved) == os.path.abspath(os.path.join(out, m, "seed0")),
+              f"grown: {m}/seed0/summary.json: output.dir {moved!r}")
+    check(read_bytes(os.path.join(out, "claims.json"))
+          == read_bytes(os.path.join(reference, "claims.json")),
+          "grown: claims.json differs from the two-seed study's")
+    check(untimed_sweep(out) == untimed_sweep(reference),
+          "grown: sweep.json's runs and measures differ from the two-seed study's")
+    study = study_json(out)
+    check(study["options"]["seeds"] == SEEDS and study["sessions"] == one_seed["sessions"] + 1
+          and len(study["runs"]) == 3 * SEEDS, f"grown: study.json {study['options']}")
+    r = subprocess.run([demix, "paper", "--out", out, "--resume", "--seeds", "1"],
+                       capture_output=True, text=True)
+    check(r.returncode == 2 and "--seeds 1 (the study's: --seeds 2)" in r.stderr,
+          f"fewer seeds than the study's: exit {r.returncode}: {r.stderr}")
+    print(f"grown to {SEEDS} seeds: the runs kept, seed 1 run, claims.json as the two-seed "
+          "study's")
 
 
 def is_stat(v, n):

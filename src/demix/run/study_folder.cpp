@@ -2,11 +2,13 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "demix/core/error.hpp"
+#include "demix/io/atomic_file.hpp"
 #include "demix/io/binary.hpp"
 #include "demix/io/json.hpp"
 #include "demix/run/checkpoint.hpp"
@@ -169,7 +171,7 @@ std::string differences(const StudyOptions& asked, const StudyOptions& had,
   if (compare.overrides && asked.overrides != had.overrides)
     d.push_back(
         fmt::format("{} (the study's: {})", sets_text(asked.overrides), sets_text(had.overrides)));
-  if (compare.seeds && asked.seeds != had.seeds)
+  if (compare.seeds && asked.seeds < had.seeds)  // more seeds grow the study
     d.push_back(fmt::format("--seeds {} (the study's: --seeds {})", asked.seeds, had.seeds));
   if (compare.vary && asked.vary != had.vary)
     d.push_back(fmt::format("{} (the study's: {})", vary_text(asked.vary), vary_text(had.vary)));
@@ -198,7 +200,9 @@ StudyOptions agreed_options(const StudyRequest& req, const StudyRecord& record) 
                       "the study as it was started (demix {} --out {} --resume), or replace "
                       "it with --overwrite",
                       dir, d, cmd, dir));
-    return record.options;
+    StudyOptions o = record.options;
+    if (req.given.seeds) o.seeds = req.study.seeds;
+    return o;
   }
   const std::string d = differences(req.study, record.options, {true, true, true, true, true});
   if (!d.empty())
@@ -206,7 +210,9 @@ StudyOptions agreed_options(const StudyRequest& req, const StudyRecord& record) 
         "{} holds a study started with other options: {}. Continue it as it was started with "
         "demix {} --out {} --resume, replace it with --overwrite, or choose another --out",
         dir, d, cmd, dir));
-  return record.options;
+  StudyOptions o = record.options;
+  o.seeds = req.study.seeds;
+  return o;
 }
 
 }  // namespace
@@ -215,6 +221,12 @@ std::string scenario_fingerprint(const std::string& file) {
   std::error_code ec;
   if (!fs::is_regular_file(file, ec)) return "";
   return fmt::format("{:016x}", fnv1a64(read_text(file)));
+}
+
+std::string log_file(const std::string& run) {
+  std::string s = run;
+  std::replace(s.begin(), s.end(), '/', '_');
+  return s + ".log";
 }
 
 const char* report_file(const std::string& command) {
@@ -254,10 +266,59 @@ StudyPlan plan_study(const StudyRequest& opt) {
         "would not match the others; restore it, or replace the study with --overwrite",
         dir, plan.options.scenario));
   std::error_code ec;
-  if (record.status == "complete" &&
+  if (record.status == "complete" && !plan.grows() &&
       fs::exists(fs::path(dir) / report_file(plan.options.command), ec))
     plan.what = StudyPlan::What::kNothing;
   return plan;
+}
+
+namespace {
+
+/// A complete run moved to `dir`: its summary.json's output.dir says so.
+void point_summary_to(const fs::path& dir) {
+  std::error_code ec;
+  const fs::path file = dir / "summary.json";
+  if (!fs::exists(file, ec)) return;
+  Json j = Json::parse(read_text(file), file.string());
+  const Json* sc = j.find("scenario");
+  if (!sc || !sc->find("output")) return;
+  j["scenario"]["output"]["dir"] = dir.string();
+  write_file_atomically(file.string(), j.dump());
+}
+
+}  // namespace
+
+void regroup_into_seeds(const std::string& dir, const std::vector<StudyRun>& runs,
+                        StudyRecord& before) {
+  const fs::path root(dir);
+  for (const StudyRun& r : runs) {
+    if (r.seed_index != 0) continue;
+    const std::string point = r.name.substr(0, r.name.rfind("/seed"));
+    const fs::path from = root / point, moving = root / (point + ".seeds");
+    std::error_code ec;
+    if (run_started(from.string())) {  // a run directly in P: the one-seed layout
+      fs::create_directories(moving, ec);
+      if (!ec) fs::rename(from, moving / "seed0", ec);
+      if (ec)
+        throw RunError(fmt::format("cannot move the run {} to {}: {}", from.string(),
+                                   (moving / "seed0").string(), ec.message()));
+    }
+    if (fs::exists(moving, ec)) {
+      fs::remove(from, ec);  // an empty folder left where the run was; a full one stays
+      fs::rename(moving, from, ec);
+      if (ec)
+        throw RunError(
+            fmt::format("cannot move {} to {}: {}", moving.string(), from.string(), ec.message()));
+      point_summary_to(root / r.name);
+    }
+    const fs::path logs = root / "logs";
+    if (fs::exists(logs / log_file(point), ec) && !fs::exists(logs / log_file(r.name), ec))
+      fs::rename(logs / log_file(point), logs / log_file(r.name), ec);
+    if (const auto w = before.run_wall_seconds.find(point); w != before.run_wall_seconds.end()) {
+      before.run_wall_seconds[r.name] = w->second;
+      before.run_wall_seconds.erase(point);
+    }
+  }
 }
 
 StudyLock::StudyLock(const StudyRequest& opt) {

@@ -19,6 +19,9 @@ inline constexpr const char* kReportFile = "report.html";
 /// `paper`, sweep.json for `sweep`.
 const char* report_file(const std::string& command);
 
+/// A run's log in DIR/logs: "mu0.2/seed1" logs to "mu0.2_seed1.log".
+std::string log_file(const std::string& run);
+
 /// The folder name of a study's run, e.g. "mu0.2".
 std::string run_label(double mu);
 
@@ -43,11 +46,24 @@ struct StudyPlan {
   enum class What { kStart, kContinue, kNothing } what = What::kStart;
   StudyOptions options;  ///< those of the study
   StudyRecord before;    ///< of the earlier sessions (kContinue)
+  /// A continued study asked for more seeds than it was started with: its
+  /// runs are kept and the new seeds' runs added.
+  bool grows() const {
+    return what == What::kContinue && before.has_options && options.seeds > before.options.seeds;
+  }
 };
 
 /// What to do with opt.out_dir. Throws InputError for a folder or options it
-/// refuses (another study's options, a foreign folder, a changed scenario...).
+/// refuses (another study's options, fewer seeds, a foreign folder, a changed
+/// scenario...).
 StudyPlan plan_study(const StudyRequest& req);
+
+/// A one-seed study grown to several seeds: each point's run folder P (and
+/// its log) becomes the first seed's, P/seed0, whose seed it is. Each move
+/// is two renames (P to P.seeds/seed0, then P.seeds to P); one that was
+/// interrupted between them is finished. `runs` are the grown study's.
+void regroup_into_seeds(const std::string& dir, const std::vector<StudyRun>& runs,
+                        StudyRecord& before);
 
 /// One study at a time in a folder: an exclusive claim on the folder
 /// (created if need be; io/folder_lock.hpp), held while this object lives. A folder it created

@@ -360,12 +360,6 @@ class Session {
   std::vector<Child> children_;  ///< one per run, in the order of runs_
 };
 
-std::string log_name(const std::string& run) {
-  std::string s = run;
-  std::replace(s.begin(), s.end(), '/', '_');
-  return s + ".log";
-}
-
 Session::Session(const StudyRequest& req, const StudyPlan& plan, const StudyDesign& design,
                  std::vector<StudyRun> runs)
     : req_(req),
@@ -379,7 +373,9 @@ Session::Session(const StudyRequest& req, const StudyPlan& plan, const StudyDesi
   fs::create_directories(dir_ / "logs", ec);
   if (ec)
     throw RunError(fmt::format("cannot create {}: {}", (dir_ / "logs").string(), ec.message()));
-  if (!continuing_)  // the report of an earlier study must not stand beside this one's runs
+  // The report of an earlier study, or of this one with fewer seeds, must not
+  // stand beside this one's runs.
+  if (!continuing_ || plan.grows())
     for (const char* f : {kReportFile, "claims.json", "sweep.json"})
       fs::remove(dir_ / f, ec);
   std::size_t to_run = 0;
@@ -387,7 +383,7 @@ Session::Session(const StudyRequest& req, const StudyPlan& plan, const StudyDesi
     Child c;
     c.name = r.name;
     c.dir = (dir_ / r.name).string();
-    c.log = (dir_ / "logs" / log_name(r.name)).string();
+    c.log = (dir_ / "logs" / log_file(r.name)).string();
     if (const auto w = plan.before.run_wall_seconds.find(c.name);
         continuing_ && w != plan.before.run_wall_seconds.end())
       c.wall_before = w->second;
@@ -411,11 +407,15 @@ void Session::announce(std::size_t to_run) const {
   const std::string how = fmt::format("{} at a time, {} thread{} each", schedule_.jobs,
                                       schedule_.threads, schedule_.threads == 1 ? "" : "s");
   const std::string what = design_.describe.empty() ? "" : fmt::format(" ({})", design_.describe);
+  const std::string grown = plan_.grows()
+                                ? fmt::format(", from --seeds {} to --seeds {}",
+                                              plan_.before.options.seeds, plan_.options.seeds)
+                                : "";
   if (continuing_)
     fmt::print(
-        "{}: continuing the study in {} (session {}): {} of {} runs to do, {}{}; logs in "
+        "{}: continuing the study in {} (session {}{}): {} of {} runs to do, {}{}; logs in "
         "{}\n",
-        cmd, dir_.string(), plan_.before.sessions + 1, to_run, children_.size(), how, what,
+        cmd, dir_.string(), plan_.before.sessions + 1, grown, to_run, children_.size(), how, what,
         (dir_ / "logs").string());
   else
     fmt::print("{}: {} runs, {}{}; logs in {}\n", cmd, children_.size(), how, what,
@@ -589,7 +589,7 @@ void Session::record(const char* status) const {
 int run_study(const StudyRequest& req,
               const std::function<StudyDesign(const StudyOptions&)>& design_of) {
   const StudyLock lock(req);  // one study at a time in a folder
-  const StudyPlan plan = plan_study(req);
+  StudyPlan plan = plan_study(req);
   if (plan.what == StudyPlan::What::kNothing) {
     fmt::print("{}: the study is complete; report: {}\n", req.out_dir,
                (fs::path(req.out_dir) / report_file(plan.options.command)).string());
@@ -597,6 +597,8 @@ int run_study(const StudyRequest& req,
   }
   const StudyDesign design = design_of(plan.options);
   std::vector<StudyRun> runs = plan_runs(plan.options, design);  // exit 2 before anything starts
+  if (plan.what == StudyPlan::What::kContinue && plan.options.seeds > 1)
+    regroup_into_seeds(req.out_dir, runs, plan.before);  // a one-seed study grown
   const StopSignalScope signals;  // a SIGINT or SIGTERM stops the runs at a checkpoint
   Session session(req, plan, design, std::move(runs));
   if (const int sig = session.run_all()) return session.stopped(sig);
