@@ -3,8 +3,8 @@
 # gives byte-identical outputs serially and on 1-4 ranks, each with 1 and 2
 # threads per rank (issue 12's matrix); a run killed under 2 ranks resumes
 # under 3 to the same bytes; the drum (a rotating STL mesh) on 2 ranks gives
-# the serial bytes; `demix validate --ranks N` reports the decomposition of
-# the placed particles.
+# the serial bytes; refused runs and resumes exit 2 with one message;
+# `demix validate --ranks N` reports the decomposition of the placed particles.
 # --oversubscribe: more ranks than cores; as root, Open MPI needs the two
 # OMPI_ALLOW_RUN_AS_ROOT variables. mpi_yield_when_idle: a rank waiting for a
 # message yields its core instead of polling (more ranks than cores: two
@@ -44,6 +44,9 @@ set_tests_properties(parallel.kill_resume PROPERTIES LABELS parallel TIMEOUT 900
 add_test(NAME parallel.drum COMMAND ${DEMIX_CHECK_RANKS} drum)
 set_tests_properties(parallel.drum PROPERTIES LABELS parallel TIMEOUT 900
                      ENVIRONMENT "${DEMIX_MPI_ENV}" PROCESSORS 2)
+add_test(NAME parallel.refused COMMAND ${DEMIX_CHECK_RANKS} refused)
+set_tests_properties(parallel.refused PROPERTIES LABELS parallel TIMEOUT 600
+                     FIXTURES_REQUIRED parallel_reference ENVIRONMENT "${DEMIX_MPI_ENV}")
 add_test(NAME parallel.validate COMMAND ${DEMIX_CHECK_RANKS} validate)
 set_tests_properties(parallel.validate PROPERTIES LABELS parallel TIMEOUT 600
                      ENVIRONMENT "${DEMIX_MPI_ENV}")

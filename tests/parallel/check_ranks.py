@@ -21,6 +21,11 @@ resume      the run under 2 ranks, once it has written a checkpoint of the
             resumed under 3 ranks: byte-identical to the reference
 drum        scenarios/drum.toml (a rotating STL mesh), reduced (DRUM_SETS),
             serially and under 2 ranks: every output byte-identical
+refused     under mpirun -np 3, a run whose particles cannot be placed and
+            a resume of a folder without a checkpoint exit 2 with the error
+            once (rank 0 sets the run up and speaks for it; the others wait
+            for its word and stop), and a resume of a complete run says so
+            once
 validate    demix validate --ranks N (1-4) reports the decomposition of the
             run's start: its counts of particles and ghosts per rank are
             those of the placed particles (particles_initial.csv of a run
@@ -133,6 +138,8 @@ def main():
         return drum(work)
     if mode == "validate":
         return validate(work)
+    if mode == "refused":
+        return refused(work, ref)
     ranks, threads = int(sys.argv[5]), int(sys.argv[6])
     out = os.path.join(work, f"ranks{ranks}-threads{threads}")
     demix_run(out, threads, ranks)
@@ -234,6 +241,25 @@ def validate(work):
     if r.returncode != 2:
         fail(f"validate --ranks 0 exited {r.returncode}, not 2")
     print("validate --ranks 1-4 and under mpirun -np 2: the decomposition of the placed particles")
+
+
+def refused(work, ref):
+    bad = os.path.join(HERE, "..", "bad_inputs", "count_cannot_fit_closed_box.toml")
+    empty = os.path.join(work, "no-checkpoint")
+    shutil.rmtree(empty, ignore_errors=True)
+    os.makedirs(empty)
+    cases = [(["run", bad, "--out", os.path.join(work, "refused")], 2,
+              "cannot place 500 particles"),
+             (["resume", empty], 2, "no checkpoint"),
+             (["resume", ref], 0, "nothing to resume")]
+    for args, code, text in cases:
+        r = subprocess.run([MPIRUN, "--oversubscribe", "-np", "3", DEMIX, *args, "--threads", "1"],
+                           capture_output=True, text=True, timeout=300)
+        said = (r.stdout + r.stderr).count(text)
+        if r.returncode != code or said != 1:
+            fail(f"mpirun -np 3 demix {args[0]}: exit {r.returncode} (expected {code}), "
+                 f"{said} times {text!r} (expected once):\n{r.stdout}{r.stderr}")
+    print("refused under 3 ranks: exit 2 and one message; a complete run said so once")
 
 
 def processes_writing(out):

@@ -98,6 +98,17 @@ std::vector<Bytes> all_to_all(const std::vector<Bytes>& to, MPI_Comm comm) {
   return from;
 }
 
+std::optional<Bytes> from_rank0(const std::optional<Bytes>& bytes) {
+  std::int64_t n = bytes ? std::int64_t(bytes->size()) : -1;
+  MPI_Bcast(&n, 1, MPI_INT64_T, 0, MPI_COMM_WORLD);
+  if (n < 0) return std::nullopt;
+  Bytes b = bytes ? *bytes : Bytes(std::size_t(n));
+  b.push_back(0);  // data() of an empty buffer may be null
+  MPI_Bcast(b.data(), int(n), MPI_BYTE, 0, MPI_COMM_WORLD);
+  b.pop_back();
+  return b;
+}
+
 void max_all(double* values, int n, MPI_Comm comm) {
   MPI_Allreduce(MPI_IN_PLACE, values, n, MPI_DOUBLE, MPI_MAX, comm);
 }

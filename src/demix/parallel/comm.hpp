@@ -7,6 +7,9 @@
 
 #include <cstdint>
 #include <cstring>
+#include <optional>
+#include <string>
+#include <string_view>
 #include <type_traits>
 #include <vector>
 
@@ -49,6 +52,11 @@ class Packer {
     out_.resize(at + sizeof(T));
     std::memcpy(out_.data() + at, &v, sizeof(T));
   }
+  /// A text: its length, then its characters.
+  void put_text(std::string_view text) {
+    put(std::uint64_t(text.size()));
+    out_.insert(out_.end(), text.begin(), text.end());
+  }
 
  private:
   Bytes& out_;
@@ -65,6 +73,12 @@ class Unpacker {
     std::memcpy(&v, p_, sizeof(T));
     p_ += sizeof(T);
     return v;
+  }
+  std::string get_text() {
+    const auto n = std::size_t(get<std::uint64_t>());
+    std::string text(p_, n);
+    p_ += n;
+    return text;
   }
   bool done() const { return p_ >= end_; }
 
@@ -83,6 +97,12 @@ struct PlannedRank {
   Vec3 lo, hi;
 };
 std::vector<PlannedRank> plan_decomposition(const std::vector<Vec3>& x, double reach, int ranks);
+
+/// Rank 0 hands `bytes` to every rank of MPI_COMM_WORLD, or (nullopt) word
+/// that it has nothing for them (it failed, and says why); on every rank,
+/// returns what rank 0 sent. Collective: every rank calls it, the others
+/// with nullopt.
+std::optional<Bytes> from_rank0(const std::optional<Bytes>& bytes);
 
 /// Element-wise largest value over the ranks.
 void max_all(double* values, int n, MPI_Comm comm);

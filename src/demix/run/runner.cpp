@@ -484,25 +484,54 @@ void Run::stopped(int sig) const {
                  stop_exit_code(sig));
 }
 
+// Under mpirun every rank steps its share; rank 0 runs the run over the
+// whole system, the others follow its commands. Rank 0 alone places the
+// particles (prepare) and holds them; the others get the run's configuration
+// from it, and their share of the particles at the first step.
+
+/// What validate checks, too; under mpirun on rank 0, which then hands the
+/// configuration to the other ranks, or word that it failed.
+Prepared prepare_for_ranks(const Scenario& sc) {
+  if (!parallel::active()) return prepare(sc);
+  Prepared p;
+  try {
+    p = prepare(sc);
+  } catch (...) {
+    parallel::from_rank0(std::nullopt);  // the others stop; this rank says why
+    throw;
+  }
+  parallel::Bytes config;
+  parallel::Packer(config).put(make_config(sc, p.derived));
+  parallel::from_rank0(config);
+  return p;
+}
+
+/// The ranks other than 0: their share of the run, until rank 0 stops them.
+void serve_rank0(const Scenario& sc) {
+  const std::optional<parallel::Bytes> config = parallel::from_rank0(std::nullopt);
+  if (!config) return;  // rank 0 could not set the run up, and says why
+  static_assert(std::is_trivially_copyable_v<SimulationConfig>);
+  parallel::Ranks ranks(make_walls(sc), parallel::Unpacker(*config).get<SimulationConfig>(),
+                        sc.neighbor.rebalance_imbalance);
+  ranks.serve();
+}
+
 /// The run, fresh or resumed from a checkpoint: set up, then the same phases.
 Json run(const Scenario& sc, const RunOptions& opt, Checkpoint* resume) {
   const StopSignalScope signals;  // SIGINT, SIGTERM: stop at the next step, saved
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
+  if (parallel::rank() != 0) {
+    serve_rank0(sc);
+    return Json::object();
+  }
   if (!opt.quiet)
     for (const std::string& w : mesh_warnings(sc))
       fmt::print(stderr, "warning: {}\n", w);
-  Prepared prepared = prepare(sc);  // what validate checks, too
-  // Under mpirun every rank steps its share; rank 0 runs the run over the
-  // whole system, the others follow its commands.
+  Prepared prepared = prepare_for_ranks(sc);
   std::optional<parallel::Ranks> ranks;
-  if (parallel::active()) {
+  if (parallel::active())
     ranks.emplace(make_walls(sc), make_config(sc, prepared.derived),
                   sc.neighbor.rebalance_imbalance);
-    if (parallel::rank() != 0) {
-      ranks->serve();
-      return Json::object();
-    }
-  }
   Run r(sc, opt, std::move(prepared));
   if (ranks) r.attach(*ranks);
   if (resume)
@@ -520,7 +549,10 @@ Json run_scenario(const Scenario& sc, const RunOptions& opt) {
   return run(sc, opt, nullptr);
 }
 
-std::optional<Json> resume_run(const std::string& dir, const RunOptions& opt) {
+namespace {
+
+/// The checkpoint a resume continues from, or nothing if the run is complete.
+std::optional<Checkpoint> checkpoint_to_resume(const std::string& dir) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw InputError(fmt::format("{}: no such run folder", dir));
   if (fs::exists(fs::path(dir) / "summary.json", ec)) return std::nullopt;
@@ -530,12 +562,58 @@ std::optional<Json> resume_run(const std::string& dir, const RunOptions& opt) {
         "{}: no checkpoint: the run stopped before its first one; start it again with demix run "
         "... --overwrite",
         dir));
-  Checkpoint c = read_checkpoint(file);
-  const Scenario sc = c.source.read();
+  return read_checkpoint(file);
+}
+
+/// Under mpirun the other ranks need only the run's scenario: rank 0 reads
+/// the checkpoint and hands them its source (or word that there is none).
+std::optional<ScenarioSource> share_source(const ScenarioSource* source) {
+  std::optional<parallel::Bytes> bytes;
+  if (source) {
+    bytes.emplace();
+    parallel::Packer put(*bytes);
+    put.put_text(source->name);
+    put.put_text(source->base_dir);
+    put.put_text(source->text);
+    put.put(std::uint64_t(source->overrides.size()));
+    for (const std::string& o : source->overrides)
+      put.put_text(o);
+  }
+  bytes = parallel::from_rank0(bytes);
+  if (!bytes) return std::nullopt;
+  parallel::Unpacker get(*bytes);
+  ScenarioSource s;
+  s.name = get.get_text();
+  s.base_dir = get.get_text();
+  s.text = get.get_text();
+  s.overrides.resize(std::size_t(get.get<std::uint64_t>()));
+  for (std::string& o : s.overrides)
+    o = get.get_text();
+  return s;
+}
+
+}  // namespace
+
+std::optional<Json> resume_run(const std::string& dir, const RunOptions& opt) {
+  if (parallel::rank() != 0) {
+    const std::optional<ScenarioSource> source = share_source(nullptr);
+    if (source) run(source->read(), opt, nullptr);
+    return Json::object();  // rank 0 speaks for the run
+  }
+  std::optional<Checkpoint> c;
+  try {
+    c = checkpoint_to_resume(dir);
+  } catch (...) {
+    if (parallel::active()) share_source(nullptr);  // the others stop; this rank says why
+    throw;
+  }
+  if (parallel::active()) share_source(c ? &c->source : nullptr);
+  if (!c) return std::nullopt;
+  const Scenario sc = c->source.read();
   RunOptions o = opt;
   o.out_dir = dir;
-  o.source = &c.source;
-  return run(sc, o, &c);
+  o.source = &c->source;
+  return run(sc, o, &*c);
 }
 
 }  // namespace demix
