@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "../test_folder.hpp"
 #include "demix/analysis/paper_analysis.hpp"
 #include "demix/core/error.hpp"
 #include "demix/core/rng.hpp"
@@ -21,18 +22,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// A fresh empty directory per test, removed afterwards.
-class CsvOutput : public ::testing::Test {
+class CsvOutput : public test::FolderTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::path(::testing::TempDir()) /
-           ("demix_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   static std::vector<std::string> lines(const fs::path& p) {
     std::ifstream in(p);
     std::vector<std::string> out;

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <string>
 
+#include "../test_folder.hpp"
 #include "demix/core/error.hpp"
 
 namespace demix {
@@ -17,17 +18,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class FolderLockTest : public ::testing::Test {
+class FolderLockTest : public test::FolderTest {
  protected:
-  void SetUp() override {
-    const auto* t = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = (fs::temp_directory_path() /
-            ("demix_lock_" + std::string(t->name()) + "_" + std::to_string(::getpid())))
-               .string();
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   /// The exit code of a RunError from claiming the folder, or 0 if it was claimed.
   int claim_code(std::string* message = nullptr) const {
     try {
@@ -38,8 +30,6 @@ class FolderLockTest : public ::testing::Test {
       return e.exit_code();
     }
   }
-
-  std::string dir_;
 };
 
 TEST_F(FolderLockTest, ASecondClaimIsRefusedWithExitCode2UntilTheFirstEnds) {
@@ -48,7 +38,7 @@ TEST_F(FolderLockTest, ASecondClaimIsRefusedWithExitCode2UntilTheFirstEnds) {
     ASSERT_TRUE(first.held());
     std::string message;
     EXPECT_EQ(claim_code(&message), kExitBadInput);
-    EXPECT_NE(message.find(dir_), std::string::npos) << message;
+    EXPECT_NE(message.find(dir_.string()), std::string::npos) << message;
     EXPECT_NE(message.find("another demix process is working in this folder (a test)"),
               std::string::npos)
         << message;
@@ -73,7 +63,7 @@ TEST_F(FolderLockTest, AMovedClaimIsStillHeld) {
 
 TEST_F(FolderLockTest, AFolderThatCannotBeOpenedIsAnError) {
   try {
-    FolderLock l(dir_ + "/missing", "a test");
+    FolderLock l((dir_ / "missing").string(), "a test");
     FAIL() << "a missing folder was claimed";
   } catch (const RunError& e) {
     EXPECT_NE(std::string(e.what()).find("cannot open the folder"), std::string::npos) << e.what();

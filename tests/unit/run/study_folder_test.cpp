@@ -10,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "../test_folder.hpp"
 #include "demix/io/json.hpp"
 
 namespace demix {
@@ -17,16 +18,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class RegroupIntoSeeds : public ::testing::Test {
+class RegroupIntoSeeds : public test::FolderTest {
  protected:
   void SetUp() override {
-    const auto* t = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("demix_regroup_" + std::string(t->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
+    FolderTest::SetUp();
     fs::create_directories(dir_ / "logs");
   }
-  void TearDown() override { fs::remove_all(dir_); }
 
   /// A complete run in `run` whose summary.json names `written_to` as its folder.
   void fake_run(const fs::path& run, const std::string& written_to) const {
@@ -53,8 +50,6 @@ class RegroupIntoSeeds : public ::testing::Test {
       }
     return r;
   }
-
-  fs::path dir_;
 };
 
 TEST_F(RegroupIntoSeeds, MovesEachRunToSeed0WithItsLogAndFinishesAnInterruptedMove) {
