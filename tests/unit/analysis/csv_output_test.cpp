@@ -38,8 +38,6 @@ class CsvOutput : public test::FolderTest {
       out.push_back(f);
     return out;
   }
-
-  fs::path dir_;
 };
 
 TEST_F(CsvOutput, AtomicWriteReplacesAndLeavesNoTemporary) {
