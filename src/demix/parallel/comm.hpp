@@ -8,8 +8,6 @@
 #include <cstdint>
 #include <cstring>
 #include <optional>
-#include <string>
-#include <string_view>
 #include <type_traits>
 #include <vector>
 
@@ -52,11 +50,6 @@ class Packer {
     out_.resize(at + sizeof(T));
     std::memcpy(out_.data() + at, &v, sizeof(T));
   }
-  /// A text: its length, then its characters.
-  void put_text(std::string_view text) {
-    put(std::uint64_t(text.size()));
-    out_.insert(out_.end(), text.begin(), text.end());
-  }
 
  private:
   Bytes& out_;
@@ -73,12 +66,6 @@ class Unpacker {
     std::memcpy(&v, p_, sizeof(T));
     p_ += sizeof(T);
     return v;
-  }
-  std::string get_text() {
-    const auto n = std::size_t(get<std::uint64_t>());
-    std::string text(p_, n);
-    p_ += n;
-    return text;
   }
   bool done() const { return p_ >= end_; }
 

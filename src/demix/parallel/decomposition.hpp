@@ -38,7 +38,6 @@ class Decomposition {
  private:
   Zoltan_Struct* zz_ = nullptr;
   int parts_;
-  const std::vector<Vec3>* points_ = nullptr;  ///< during balance()
   mutable std::vector<int> procs_, found_;
 };
 

@@ -245,6 +245,22 @@ void check_structure(SimulationState& s, const WallSet& walls, bool gear, const 
 
 }  // namespace
 
+void put_source(ByteWriter& w, const ScenarioSource& source) {
+  w.put_string(source.name);
+  w.put_string(source.base_dir);
+  w.put_string(source.text);
+  w.put_strings(source.overrides);
+}
+
+ScenarioSource get_source(ByteReader& r) {
+  ScenarioSource s;
+  s.name = r.get_string();
+  s.base_dir = r.get_string();
+  s.text = r.get_string();
+  s.overrides = r.get_strings();
+  return s;
+}
+
 namespace {
 
 /// The payload: the sections, each a tag and its bytes.
@@ -254,10 +270,7 @@ void put_payload(ByteWriter& file, const ScenarioSource& source, const Derived& 
   {
     ByteWriter meta;
     meta.put_string(DEMIX_VERSION);
-    meta.put_string(source.name);
-    meta.put_string(source.base_dir);
-    meta.put_string(source.text);
-    meta.put_strings(source.overrides);
+    put_source(meta, source);
     meta.put(derived_fingerprint(derived));
     put_section(file, "meta", meta);
   }
@@ -356,10 +369,7 @@ std::string_view checked_payload(std::string_view bytes, const std::string& name
 
 void decode_meta(ByteReader& s, Checkpoint& c) {
   c.demix_version = s.get_string();
-  c.source.name = s.get_string();
-  c.source.base_dir = s.get_string();
-  c.source.text = s.get_string();
-  c.source.overrides = s.get_strings();
+  c.source = get_source(s);
   c.derived_fingerprint = s.get<std::uint64_t>();
 }
 

@@ -38,6 +38,7 @@
 #include "demix/analysis/paper_analysis.hpp"
 #include "demix/engine/simulation.hpp"
 #include "demix/io/atomic_file.hpp"
+#include "demix/io/binary.hpp"
 #include "demix/io/vtk.hpp"
 #include "demix/scenario/scenario.hpp"
 #include "demix/scenario/toml_reader.hpp"
@@ -98,6 +99,12 @@ struct Checkpoint {
   std::optional<PaperAnalysisState> analysis;
   std::vector<VtkMoment> vtk_moments;
 };
+
+/// How a scenario was given (name, folder, TOML text, --set overrides), as
+/// the checkpoint's "meta" section holds it; also what rank 0 sends the other
+/// ranks of a resume. get_source throws ByteReader::Truncated.
+void put_source(ByteWriter& w, const ScenarioSource& source);
+ScenarioSource get_source(ByteReader& r);
 
 /// Fingerprint of the derived values (dt, stiffness, damping, particle count,
 /// radii): equal when a scenario resolves to the same run.

@@ -570,26 +570,14 @@ std::optional<Checkpoint> checkpoint_to_resume(const std::string& dir) {
 std::optional<ScenarioSource> share_source(const ScenarioSource* source) {
   std::optional<parallel::Bytes> bytes;
   if (source) {
-    bytes.emplace();
-    parallel::Packer put(*bytes);
-    put.put_text(source->name);
-    put.put_text(source->base_dir);
-    put.put_text(source->text);
-    put.put(std::uint64_t(source->overrides.size()));
-    for (const std::string& o : source->overrides)
-      put.put_text(o);
+    ByteWriter w;
+    put_source(w, *source);
+    bytes.emplace(w.bytes().begin(), w.bytes().end());
   }
   bytes = parallel::from_rank0(bytes);
   if (!bytes) return std::nullopt;
-  parallel::Unpacker get(*bytes);
-  ScenarioSource s;
-  s.name = get.get_text();
-  s.base_dir = get.get_text();
-  s.text = get.get_text();
-  s.overrides.resize(std::size_t(get.get<std::uint64_t>()));
-  for (std::string& o : s.overrides)
-    o = get.get_text();
-  return s;
+  ByteReader r(std::string_view(bytes->data(), bytes->size()));
+  return get_source(r);
 }
 
 }  // namespace
