@@ -31,7 +31,7 @@ MixingMeter::MixingMeter(double r_v) : r_v_(r_v) {
         std::to_string(r_v));
 }
 
-void MixingMeter::build_cells(std::span<const Vec3> x, std::span<const Vec3> v) {
+void MixingMeter::build_cells(std::span<const Vec3> x) {
   const std::size_t n = x.size();
   Vec3 lo = x[0], hi = x[0];
   for (std::size_t i = 0; i < n; ++i) {
@@ -87,14 +87,8 @@ void MixingMeter::build_cells(std::span<const Vec3> x, std::span<const Vec3> v) 
   for (std::size_t c = 0; c < total; ++c)
     cell_start_[c + 1] += cell_start_[c];
   sorted_index_.resize(n);
-  sorted_x_.resize(n);
-  sorted_v_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::uint32_t slot = cell_start_[cell_of_[i]]++;
-    sorted_index_[slot] = static_cast<std::uint32_t>(i);
-    sorted_x_[slot] = x[i];
-    sorted_v_[slot] = v[i];
-  }
+  for (std::size_t i = 0; i < n; ++i)
+    sorted_index_[cell_start_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
   // Each cell_start_[c] now holds the end of cell c: shift back by one cell.
   for (std::size_t c = total; c-- > 1;)
     cell_start_[c] = cell_start_[c - 1];
@@ -110,18 +104,17 @@ MixingResult MixingMeter::measure(std::span<const Vec3> x, std::span<const Vec3>
   MixingResult result;
   result.n = x.size();
   local_mean_.resize(x.size());
-  fluct_sq_.resize(x.size());
   neighbour_count_.resize(x.size());
   if (x.empty()) return result;
-  build_cells(x, v);
+  build_cells(x);
 
   const double r2 = r_v_ * r_v_;
   const std::size_t nx = n_[0], ny = n_[1], nz = n_[2];
   const auto n = static_cast<std::ptrdiff_t>(x.size());
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (std::ptrdiff_t s = 0; s < n; ++s) {
-    const Vec3 xi = sorted_x_[s];
     const std::uint32_t i = sorted_index_[s];
+    const Vec3 xi = x[i];
     const std::size_t cell = cell_of_[i];
     const std::size_t cx = cell % nx, cy = (cell / nx) % ny, cz = cell / (nx * ny);
     const std::size_t x0 = cx > 0 ? cx - 1 : 0, x1 = std::min(cx + 1, nx - 1);
@@ -136,8 +129,9 @@ MixingResult MixingMeter::measure(std::span<const Vec3> x, std::span<const Vec3>
         const std::size_t row = nx * (y + ny * z);
         const std::uint32_t begin = cell_start_[row + x0], end = cell_start_[row + x1 + 1];
         for (std::uint32_t k = begin; k < end; ++k) {
-          if (norm2(sorted_x_[k] - xi) <= r2) {
-            sum += sorted_v_[k];
+          const std::uint32_t j = sorted_index_[k];
+          if (norm2(x[j] - xi) <= r2) {
+            sum += v[j];
             ++count;
           }
         }
@@ -146,17 +140,17 @@ MixingResult MixingMeter::measure(std::span<const Vec3> x, std::span<const Vec3>
     // count >= 1: particle i is its own neighbour. Divide (not multiply by the
     // reciprocal) so that equal velocities average to exactly themselves.
     const double c = count;
-    const Vec3 mean{sum.x / c, sum.y / c, sum.z / c};
-    const Vec3 f = sorted_v_[s] - mean;
-    local_mean_[i] = mean;
+    local_mean_[i] = {sum.x / c, sum.y / c, sum.z / c};
     neighbour_count_[i] = count;
-    fluct_sq_[i] = {f.x * f.x, f.y * f.y, f.z * f.z};
   }
 
-  // Serial sum in input order: independent of the thread count.
+  // Serial sum of v'_i² (Eq. 3) in input order: independent of the thread
+  // count.
   Vec3 total{};
-  for (const Vec3& q : fluct_sq_)
-    total += q;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const Vec3 f = v[i] - local_mean_[i];
+    total += Vec3{f.x * f.x, f.y * f.y, f.z * f.z};
+  }
   const double dn = static_cast<double>(x.size());
   result.mean_sq = {total.x / dn, total.y / dn, total.z / dn};
   result.pi_x = std::sqrt(result.mean_sq.x);

@@ -66,20 +66,19 @@ class MixingMeter {
   double r_v() const { return r_v_; }
 
  private:
-  void build_cells(std::span<const Vec3> x, std::span<const Vec3> v);
+  void build_cells(std::span<const Vec3> x);
 
   double r_v_;
   // Grid of the last call.
   Vec3 lo_{};
   std::size_t n_[3] = {1, 1, 1};
   double inv_h_[3] = {0.0, 0.0, 0.0};
-  // Reusable buffers.
+  // Reusable buffers, 36 bytes per particle (and 4 per cell): the particles'
+  // positions and velocities are read where they are, through sorted_index_.
   std::vector<std::uint32_t> cell_of_;       ///< cell of particle i (input order)
   std::vector<std::uint32_t> cell_start_;    ///< first sorted slot of each cell; size cells + 1
   std::vector<std::uint32_t> sorted_index_;  ///< input index of each sorted slot
-  std::vector<Vec3> sorted_x_, sorted_v_;    ///< x and v in cell order
   std::vector<Vec3> local_mean_;             ///< V_i, input order
-  std::vector<Vec3> fluct_sq_;               ///< (v'_x², v'_y², v'_z²) of i, input order
   std::vector<std::uint32_t> neighbour_count_;
 };
 
