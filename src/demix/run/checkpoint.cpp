@@ -128,9 +128,16 @@ void describe_analysis(A& a, S& s) {
   a(n.samples), a(n.lacey_nan), a(n.phi_nan);
 }
 
-void put_section(ByteWriter& out, std::string_view tag, const ByteWriter& section) {
+/// A section: its tag, its length, then what `body(writer)` puts. The body
+/// runs twice, first into a writer that only counts, so that no section is
+/// ever held in memory whole (the state is most of a checkpoint).
+template <class Body>
+void put_section(ByteWriter& out, std::string_view tag, const Body& body) {
   out.put_string(tag);
-  out.put_string(section.bytes());
+  ByteWriter length(ByteWriter::Mode::kMeasure);
+  body(length);
+  out.put<std::uint64_t>(length.size());
+  body(out);
 }
 
 /// The simulation section's content (the particles, the lists, the clock).
@@ -158,16 +165,6 @@ void put_simulation_body(ByteWriter& w, const Simulation& sim) {
   w.put(sim.steps_since_origin());
   w.put(sim.time_origin());
   w.put_bool(sim.bodies_frozen());
-}
-
-/// The simulation section, written straight into `w` (the state is most of
-/// a checkpoint: no copy of it is made), its length measured first.
-void put_simulation(ByteWriter& w, const Simulation& sim) {
-  w.put_string("simulation");
-  ByteWriter length(ByteWriter::Mode::kMeasure);
-  put_simulation_body(length, sim);
-  w.put<std::uint64_t>(length.size());
-  put_simulation_body(w, sim);
 }
 
 SimulationState decode_simulation(ByteReader& r, const std::string& name) {
@@ -267,36 +264,30 @@ namespace {
 void put_payload(ByteWriter& file, const ScenarioSource& source, const Derived& derived,
                  const RunProgress& progress, const Simulation& sim,
                  const PaperAnalysisState* analysis, const std::vector<VtkMoment>* vtk) {
-  {
-    ByteWriter meta;
-    meta.put_string(DEMIX_VERSION);
-    put_source(meta, source);
-    meta.put(derived_fingerprint(derived));
-    put_section(file, "meta", meta);
-  }
-  {
-    ByteWriter run;
-    Save save{run};
+  put_section(file, "meta", [&](ByteWriter& w) {
+    w.put_string(DEMIX_VERSION);
+    put_source(w, source);
+    w.put(derived_fingerprint(derived));
+  });
+  put_section(file, "run", [&](ByteWriter& w) {
+    Save save{w};
     describe_progress(save, progress);
-    put_section(file, "run", run);
-  }
-  put_simulation(file, sim);
-  if (analysis) {
-    ByteWriter a;
-    Save save{a};
-    describe_analysis(save, *analysis);
-    put_section(file, "analysis", a);
-  }
-  if (vtk) {
-    ByteWriter v;
-    v.put<std::uint64_t>(vtk->size());
-    for (const VtkMoment& m : *vtk) {
-      v.put(m.time);
-      v.put_string(m.particles_file);
-      v.put_string(m.bodies_file);
-    }
-    put_section(file, "vtk", v);
-  }
+  });
+  put_section(file, "simulation", [&](ByteWriter& w) { put_simulation_body(w, sim); });
+  if (analysis)
+    put_section(file, "analysis", [&](ByteWriter& w) {
+      Save save{w};
+      describe_analysis(save, *analysis);
+    });
+  if (vtk)
+    put_section(file, "vtk", [&](ByteWriter& w) {
+      w.put<std::uint64_t>(vtk->size());
+      for (const VtkMoment& m : *vtk) {
+        w.put(m.time);
+        w.put_string(m.particles_file);
+        w.put_string(m.bodies_file);
+      }
+    });
 }
 
 /// The header: magic, version, byte order, the payload's size and checksum
