@@ -12,6 +12,7 @@
 
 #include "demix/core/error.hpp"
 #include "demix/io/atomic_file.hpp"
+#include "demix/io/piece_writer.hpp"
 
 namespace demix {
 
@@ -139,20 +140,15 @@ namespace {
 
 /// The CSV text, handed to `put` in pieces of about a megabyte.
 void put_particle_csv(const Particles& p, const PieceSink& put) {
-  fmt::memory_buffer out;
-  fmt::format_to(std::back_inserter(out), "{}\n", kParticleCsvHeader);
+  PieceWriter out(put);
+  out.print("{}\n", kParticleCsvHeader);
   for (std::uint32_t i : p.order_by_id()) {
     const Vec3 &x = p.x[i], &v = p.v[i], &w = p.w[i];
-    fmt::format_to(
-        std::back_inserter(out),
+    out.print(
         "{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n",
         p.id[i], p.radius[i], x.x, x.y, x.z, v.x, v.y, v.z, w.x, w.y, w.z);
-    if (out.size() >= (std::size_t(1) << 20)) {
-      put(std::string_view(out.data(), out.size()));
-      out.clear();
-    }
   }
-  put(std::string_view(out.data(), out.size()));
+  out.flush();
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include "demix/core/error.hpp"
 #include "demix/io/json.hpp"
 #include "demix/io/particle_csv.hpp"
+#include "demix/io/piece_writer.hpp"
 
 namespace demix {
 namespace {
@@ -88,6 +89,29 @@ TEST(Json, WritesOrderedExactNumbers) {
   EXPECT_EQ(j.dump(),
             "{\n  \"b\": 0.10000000000000001,\n  \"a\": [1.0, 2.0, 3.0],\n  \"n\": 7,\n"
             "  \"s\": \"q\\\"uote\",\n  \"inf\": null,\n  \"whole\": 2.0\n}\n");
+}
+
+TEST(PieceWriter, HandsOnTheTextInPiecesOfAtLeastTheirSize) {
+  std::vector<std::string> pieces;
+  const PieceSink put = [&](std::string_view s) { pieces.emplace_back(s); };
+  PieceWriter out(put, 10);
+  std::string whole;
+  for (int k = 0; k < 25; ++k) {
+    out.print("{},{:.3g};", k, 0.5 * k);
+    whole += fmt::format("{},{:.3g};", k, 0.5 * k);
+  }
+  out.flush();
+  out.flush();  // nothing more to hand on: no empty piece
+  ASSERT_GE(pieces.size(), 2u);
+  std::string joined;
+  for (std::size_t k = 0; k < pieces.size(); ++k) {
+    if (k + 1 < pieces.size()) {
+      EXPECT_GE(pieces[k].size(), 10u) << "piece " << k;
+    }
+    EXPECT_FALSE(pieces[k].empty());
+    joined += pieces[k];
+  }
+  EXPECT_EQ(joined, whole);
 }
 
 }  // namespace
