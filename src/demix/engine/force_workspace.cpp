@@ -1,5 +1,7 @@
 #include "demix/engine/force_workspace.hpp"
 
+#include "demix/core/free_memory.hpp"
+
 namespace demix {
 
 void ForceWorkspace::Block::reserve_pairs(std::size_t n) {
@@ -42,10 +44,10 @@ std::size_t ForceWorkspace::memory_bytes() const {
 }
 
 void ForceWorkspace::release() {
-  blocks_ = {};
+  free_memory(blocks_);
   reaction = {};
-  slot = {};
-  records_ = {};
+  free_memory(slot);
+  free_memory(records_);
 }
 
 void ForceWorkspace::ensure_threads(int n) {

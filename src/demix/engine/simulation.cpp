@@ -27,6 +27,9 @@ Simulation::Simulation(WallSet walls, SimulationConfig config, RankDomain& domai
 void Simulation::attach(RemoteRanks* ranks) {
   ranks_ = ranks;
   dirty_ = ranks != nullptr;
+  // The ranks run the force passes from now on: this whole system's buffers
+  // (a reaction slot per pair entry, the particle records) go.
+  if (ranks) workspace_.release();
 }
 
 void Simulation::set_clock(const StepClock& c) {

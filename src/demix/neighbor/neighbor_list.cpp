@@ -6,6 +6,8 @@
 
 #include <omp.h>
 
+#include "demix/core/free_memory.hpp"
+
 namespace demix {
 
 /// Uniform grid of cubic cells over the particles' bounding box.
@@ -171,7 +173,7 @@ void NeighborSearch::rebuild(Particles& p, const WallSet& wall_set, RankShare* s
   // building (the peak of a rebuild is the old and the new lists together).
   old_ = {};
   for (auto& l : local_)
-    l = {};
+    free_memory(l);
   for (auto& l : wall_local_)
     l = {};
   index_entry_rows();
@@ -185,7 +187,7 @@ void NeighborSearch::adopt(PairList pair_list, WallList wall_list, std::vector<V
   pairs = std::move(pair_list);
   walls = std::move(wall_list);
   build_transpose();
-  fill_ = {};
+  free_memory(fill_);
   rebuilds_ = rebuilds;
   set_reference(std::move(x_ref), std::move(body_ref), std::move(angle_ref));
 }

@@ -1,6 +1,6 @@
 // The force pass's column tables: one buffer, columns by name, and a layout
 // that always points into the table's own buffer (after growing, copying,
-// moving).
+// moving); the workspace's buffers freed before a list rebuild.
 #include "demix/engine/force_workspace.hpp"
 
 #include <gtest/gtest.h>
@@ -72,6 +72,21 @@ TEST(ColumnTable, LayoutFollowsTheBufferThroughGrowthCopyAndMove) {
   EXPECT_NE(b.columns().force.x, c.columns().force.x);
   b = std::move(c);
   EXPECT_EQ(b.columns().force.x, buffer);
+}
+
+TEST(ForceWorkspace, ReleaseFreesEveryBuffer) {
+  // Before a list rebuild the step frees the pass's buffers so that the two
+  // peaks of memory do not add: nothing may stay allocated (a vector's
+  // `= {}` would keep its capacity).
+  ForceWorkspace ws;
+  ws.ensure_threads(2);
+  ws.block(0).reserve_pairs(100);
+  ws.block(1).reserve_walls(100);
+  ws.reserve_entries(1000);
+  ws.records(1000);
+  ASSERT_GT(ws.memory_bytes(), 1000u * 52u);
+  ws.release();
+  EXPECT_EQ(ws.memory_bytes(), 0u);
 }
 
 }  // namespace
