@@ -425,30 +425,45 @@ void count_steps(const Scenario& sc, Derived& d) {
 }
 
 /// The whole process's peak resident memory, as bench/run-memory measures
-/// it (max RSS of `demix run` on a packed bed: 15.2 MB at 1 600 spheres,
-/// 784 bytes a sphere more up to 160 000), in named parts, bytes per sphere:
+/// it (max RSS of `demix run` on a packed bed: 15.4 MB at 1 600 spheres,
+/// 831 bytes a sphere more at 160 000), in the named parts that heaptrack
+/// finds at the peak (bench/README.md, "Memory"), bytes per sphere:
 /// the particle fields (id, 4 doubles, 5 vectors; Gear-6's 8 derivative
 /// vectors); the lists (reference positions, row offsets, the cell sort,
 /// wall entries, and per pair entry its partner, spring, transposed entry
 /// and row: 36); the force pass (a reaction slot and its index per pair
-/// entry: 52); the paper's measures (the cells of Π: 110); a rebuild's
-/// spare array (40). A packed bed has 2.3 entries per sphere without skin;
-/// the skin s adds the shell of width s around the mean radius:
-/// 2.3 (1 + s / 2 r)^3 (2.8 for the paper's 1 mm, 3.4 for 3 mm). The
-/// program, its libraries and the first pages of its heap take 14 MB.
+/// entry: 52, and the particle records of the AVX-512 kernels); the paper's
+/// measures (Π's cell order, V_i and counts: 36, and 4 per cell of its grid;
+/// the velocity fields: 72 per cell of their three planes, a function of
+/// the box, not of the count). A packed bed has 2.3 entries per sphere
+/// without skin; the skin s adds the shell of width s around the mean
+/// radius: 2.3 (1 + s / 2 r)^3 (2.8 for the paper's 1 mm, 3.4 for 3 mm).
+/// A rebuild's spare arrays (40) are held only while the force pass's
+/// buffers are freed, so they are not part of the peak. The program, its
+/// libraries and the first pages of its heap take 14 MB.
 void estimate_memory(const Scenario& sc, const Particles& p, Derived& d) {
   const bool gear = sc.simulation.integrator == IntegratorKind::kGear6;
+  const double n = double(p.size());
   double mean_r = 0.0;
   for (double r : p.radius)
-    mean_r += r / double(p.size());
+    mean_r += r / n;
   const double entries = 2.3 * std::pow(1.0 + sc.neighbor.skin / (2.0 * mean_r), 3);
   const double fields = 8 + 4 * 8 + 5 * 24 + (gear ? 8 * 24 : 0);
   const double lists = 24 + 8 + 12 + 14 + entries * 36;
   const double force_pass = entries * 52 + double(ForceWorkspace::record_bytes_per_particle());
-  const double analysis = sc.analysis.enabled ? 110 : 0;
-  const double rebuild = 40;
-  const double per_particle = fields + lists + force_pass + analysis + rebuild;
-  d.memory_bytes = std::size_t(double(p.size()) * per_particle) + (std::size_t(14) << 20);
+  double analysis_bytes = 0.0;
+  if (sc.analysis.enabled) {
+    const Vec3& box = sc.domain.size;
+    const auto cells = [&](int k, double edge) { return std::max(1.0, std::ceil(box[k] / edge)); };
+    const double c = sc.analysis.field_cell;
+    const double plane_cells =
+        cells(0, c) * cells(1, c) + cells(0, c) * cells(2, c) + cells(1, c) * cells(2, c);
+    const double rv = sc.analysis.averaging_radius;
+    const double meter_cells = std::min(4.0 * n + 64.0, cells(0, rv) * cells(1, rv) * cells(2, rv));
+    analysis_bytes = 36.0 * n + 4.0 * meter_cells + 72.0 * plane_cells;
+  }
+  d.memory_bytes =
+      std::size_t(n * (fields + lists + force_pass) + analysis_bytes) + (std::size_t(14) << 20);
 }
 
 /// What the paper's measures need of the scenario and its particles
