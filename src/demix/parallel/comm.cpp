@@ -1,5 +1,6 @@
 #include "demix/parallel/comm.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 
 #include "demix/parallel/decomposition.hpp"
@@ -70,31 +71,68 @@ int ranks() {
   return n;
 }
 
-std::vector<Bytes> all_to_all(const std::vector<Bytes>& to, MPI_Comm comm) {
-  int n = 0;
+namespace {
+
+// Messages between two ranks with one tag do not overtake each other: the
+// pieces of a buffer arrive in order.
+constexpr int kBytesTag = 23;
+
+template <class Post>
+void in_pieces(std::size_t size, std::size_t piece, const Post& post) {
+  for (std::size_t at = 0; at < size; at += piece)
+    post(at, int(std::min(piece, size - at)));
+}
+
+}  // namespace
+
+void send_bytes(const Bytes& b, int to, MPI_Comm comm, std::size_t piece_bytes) {
+  const auto n = std::int64_t(b.size());
+  MPI_Send(&n, 1, MPI_INT64_T, to, kBytesTag, comm);
+  in_pieces(b.size(), piece_bytes, [&](std::size_t at, int len) {
+    MPI_Send(b.data() + at, len, MPI_BYTE, to, kBytesTag, comm);
+  });
+}
+
+Bytes recv_bytes(int from, MPI_Comm comm, std::size_t piece_bytes) {
+  std::int64_t n = 0;
+  MPI_Recv(&n, 1, MPI_INT64_T, from, kBytesTag, comm, MPI_STATUS_IGNORE);
+  Bytes b(static_cast<std::size_t>(n));
+  in_pieces(b.size(), piece_bytes, [&](std::size_t at, int len) {
+    MPI_Recv(b.data() + at, len, MPI_BYTE, from, kBytesTag, comm, MPI_STATUS_IGNORE);
+  });
+  return b;
+}
+
+std::vector<Bytes> all_to_all(std::vector<Bytes> to, MPI_Comm comm, std::size_t piece_bytes) {
+  int n = 0, me = 0;
   MPI_Comm_size(comm, &n);
-  std::vector<int> send_counts(static_cast<std::size_t>(n)),
-      recv_counts(static_cast<std::size_t>(n));
-  std::vector<int> send_at(static_cast<std::size_t>(n)), recv_at(static_cast<std::size_t>(n));
-  Bytes send;
+  MPI_Comm_rank(comm, &me);
+  const auto ranks = static_cast<std::size_t>(n);
+  std::vector<std::int64_t> send_n(ranks), recv_n(ranks);
+  for (std::size_t r = 0; r < ranks; ++r)
+    send_n[r] = std::int64_t(to[r].size());
+  MPI_Alltoall(send_n.data(), 1, MPI_INT64_T, recv_n.data(), 1, MPI_INT64_T, comm);
+  std::vector<Bytes> from(ranks);
+  from[std::size_t(me)] = std::move(to[std::size_t(me)]);
+  std::vector<MPI_Request> req;
   for (int r = 0; r < n; ++r) {
-    send_at[std::size_t(r)] = int(send.size());
-    send_counts[std::size_t(r)] = int(to[std::size_t(r)].size());
-    send.insert(send.end(), to[std::size_t(r)].begin(), to[std::size_t(r)].end());
+    if (r == me) continue;
+    Bytes& in = from[std::size_t(r)];
+    in.resize(static_cast<std::size_t>(recv_n[std::size_t(r)]));
+    in_pieces(in.size(), piece_bytes, [&](std::size_t at, int len) {
+      req.emplace_back();
+      MPI_Irecv(in.data() + at, len, MPI_BYTE, r, kBytesTag, comm, &req.back());
+    });
   }
-  MPI_Alltoall(send_counts.data(), 1, MPI_INT, recv_counts.data(), 1, MPI_INT, comm);
-  int total = 0;
-  for (int r = 0; r < n; ++r)
-    recv_at[std::size_t(r)] = total, total += recv_counts[std::size_t(r)];
-  Bytes recv(static_cast<std::size_t>(total) + 1);
-  send.push_back(0);  // data() of an empty buffer may be null
-  MPI_Alltoallv(send.data(), send_counts.data(), send_at.data(), MPI_BYTE, recv.data(),
-                recv_counts.data(), recv_at.data(), MPI_BYTE, comm);
-  std::vector<Bytes> from(static_cast<std::size_t>(n));
   for (int r = 0; r < n; ++r) {
-    const char* b = recv.data() + recv_at[std::size_t(r)];
-    from[std::size_t(r)].assign(b, b + recv_counts[std::size_t(r)]);
+    if (r == me) continue;
+    const Bytes& out = to[std::size_t(r)];
+    in_pieces(out.size(), piece_bytes, [&](std::size_t at, int len) {
+      req.emplace_back();
+      MPI_Isend(out.data() + at, len, MPI_BYTE, r, kBytesTag, comm, &req.back());
+    });
   }
+  MPI_Waitall(int(req.size()), req.data(), MPI_STATUSES_IGNORE);
   return from;
 }
 

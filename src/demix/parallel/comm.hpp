@@ -5,6 +5,7 @@
 
 #include <mpi.h>
 
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <optional>
@@ -55,6 +56,32 @@ class Packer {
   Bytes& out_;
 };
 
+/// Counts the bytes a Packer would append (a first pass that stores
+/// nothing, so that a buffer is reserved at its size and never grows past it).
+class ByteCounter {
+ public:
+  template <class T>
+  void put(const T&) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    bytes_ += sizeof(T);
+  }
+  std::size_t bytes() const { return bytes_; }
+
+ private:
+  std::size_t bytes_ = 0;
+};
+
+/// Packs into `out` what `pack(writer)` puts, `out` reserved first at the
+/// size a counting pass finds.
+template <class Pack>
+void pack_measured(Bytes& out, const Pack& pack) {
+  ByteCounter count;
+  pack(count);
+  out.reserve(out.size() + count.bytes());
+  Packer put(out);
+  pack(put);
+}
+
 /// Reads them back in the same order.
 class Unpacker {
  public:
@@ -74,8 +101,21 @@ class Unpacker {
   const char* end_;
 };
 
+/// The largest message the byte transfers below send: MPI's counts are
+/// ints, so a larger buffer goes in pieces of this size (bytes), which
+/// arrive in order. Sender and receiver must use the same (tests use small
+/// ones).
+inline constexpr std::size_t kMaxPieceBytes = std::size_t(1) << 30;
+
 /// All-to-all: to[r] goes to rank r; returns what each rank sent here.
-std::vector<Bytes> all_to_all(const std::vector<Bytes>& to, MPI_Comm comm);
+/// Point to point, only where there is something to send; the buffers are
+/// moved in and out, never copied (this rank's own one is handed back), and
+/// may be larger than MPI's int counts.
+std::vector<Bytes> all_to_all(std::vector<Bytes> to, MPI_Comm comm,
+                              std::size_t piece_bytes = kMaxPieceBytes);
+/// One buffer, of any size, to rank `to` (blocking), and its receipt.
+void send_bytes(const Bytes& b, int to, MPI_Comm comm, std::size_t piece_bytes = kMaxPieceBytes);
+Bytes recv_bytes(int from, MPI_Comm comm, std::size_t piece_bytes = kMaxPieceBytes);
 /// The decomposition N ranks would use for these particles (Zoltan RCB on
 /// their positions, as a run's start): per rank its particles, ghosts
 /// (within 2 r_max + skin of its subdomain) and box; max/mean particles.

@@ -15,10 +15,19 @@ inline bool is_derivative(std::string_view field) {
   return field.starts_with("x_d") || field.starts_with("w_d");
 }
 
-/// Appends every field of particle i to `out`.
-inline void put_particle(Packer& out, Particles& p, std::size_t i, bool gear) {
+/// Appends every field of particle i to `out` (a Packer, or a ByteCounter).
+template <class Out>
+void put_particle(Out& out, Particles& p, std::size_t i, bool gear) {
   p.for_each_field([&](std::string_view name, auto& f) {
     if (gear || !is_derivative(name)) out.put(f[i]);
+  });
+}
+
+/// Room for n more particles in the fields get_particle fills (so that a
+/// share built one particle at a time does not grow past its size).
+inline void reserve_particles(Particles& p, std::size_t n, bool gear) {
+  p.for_each_field([&](std::string_view name, auto& f) {
+    if (gear || !is_derivative(name)) f.reserve(f.size() + n);
   });
 }
 

@@ -6,7 +6,9 @@
 #include <string_view>
 #include <type_traits>
 #include <unordered_map>
+#include <utility>
 
+#include "demix/core/free_memory.hpp"
 #include "demix/parallel/particle_pack.hpp"
 
 namespace demix::parallel {
@@ -32,35 +34,53 @@ struct PairHash {
 };
 using PairSprings = std::unordered_map<PairKey, Vec3, PairHash>;
 
-/// The springs of owned particle i's contacts, each as (lower id, higher id,
-/// spring seen from the lower id), then its wall contacts' (element, spring).
-void put_springs(Packer& out, const Particles& p, const NeighborSearch& nb, std::uint32_t i) {
+/// Visits the springs of owned particle i's contacts that are not zero:
+/// pair(key, spring seen from the lower id), then wall(element, spring).
+template <class Pair, class Wall>
+void each_spring(const Particles& p, const NeighborSearch& nb, std::uint32_t i, const Pair& pair,
+                 const Wall& wall) {
   const PairList& pl = nb.pairs;
   const auto& rows = nb.entry_rows();
-  std::uint32_t count = 0;
-  const auto each = [&](auto&& f) {
-    for (std::uint32_t e = pl.row_start[i]; e < pl.row_start[i + 1]; ++e)
-      f(i, pl.partner[e], pl.spring[e]);
-    for (std::uint32_t c = pl.col_start[i]; c < pl.col_start[i + 1]; ++c) {
-      const std::uint32_t e = pl.col_entry[c];
-      f(rows[e], i, pl.spring[e]);
-    }
-  };
-  each([&](std::uint32_t, std::uint32_t, const Vec3& s) { count += nonzero(s); });
-  out.put(count);
-  each([&](std::uint32_t a, std::uint32_t b, const Vec3& s) {
+  const auto visit = [&](std::uint32_t a, std::uint32_t b, const Vec3& s) {
     if (!nonzero(s)) return;
     const bool a_low = p.id[a] < p.id[b];
-    out.put(PairKey{std::min(p.id[a], p.id[b]), std::max(p.id[a], p.id[b])});
-    out.put(a_low ? s : -s);
-  });
+    pair(PairKey{std::min(p.id[a], p.id[b]), std::max(p.id[a], p.id[b])}, a_low ? s : -s);
+  };
+  for (std::uint32_t e = pl.row_start[i]; e < pl.row_start[i + 1]; ++e)
+    visit(i, pl.partner[e], pl.spring[e]);
+  for (std::uint32_t c = pl.col_start[i]; c < pl.col_start[i + 1]; ++c) {
+    const std::uint32_t e = pl.col_entry[c];
+    visit(rows[e], i, pl.spring[e]);
+  }
   const WallList& wl = nb.walls;
-  count = 0;
   for (std::uint32_t e = wl.row_start[i]; e < wl.row_start[i + 1]; ++e)
-    count += nonzero(wl.spring[e]);
-  out.put(count);
-  for (std::uint32_t e = wl.row_start[i]; e < wl.row_start[i + 1]; ++e)
-    if (nonzero(wl.spring[e])) out.put(wl.element[e]), out.put(wl.spring[e]);
+    if (nonzero(wl.spring[e])) wall(wl.element[e], wl.spring[e]);
+}
+
+/// The springs of owned particle i's contacts, each as (lower id, higher id,
+/// spring seen from the lower id), then its wall contacts' (element, spring),
+/// each list after its count.
+template <class Out>
+void put_springs(Out& out, const Particles& p, const NeighborSearch& nb, std::uint32_t i) {
+  const auto none = [](auto, const Vec3&) {};
+  std::uint32_t pairs = 0, walls = 0;
+  each_spring(
+      p, nb, i, [&](const PairKey&, const Vec3&) { ++pairs; },
+      [&](std::uint32_t, const Vec3&) { ++walls; });
+  out.put(pairs);
+  each_spring(
+      p, nb, i, [&](const PairKey& k, const Vec3& s) { out.put(k), out.put(s); }, none);
+  out.put(walls);
+  each_spring(p, nb, i, none, [&](std::uint32_t el, const Vec3& s) { out.put(el), out.put(s); });
+}
+
+/// The particles of messages that each start with their count (an empty
+/// message has none).
+std::size_t counted(const std::vector<Bytes>& messages) {
+  std::size_t n = 0;
+  for (const Bytes& b : messages)
+    if (!b.empty()) n += std::size_t(Unpacker(b).get<std::uint64_t>());
+  return n;
 }
 
 /// The reduction of the force pass's statistics: counts summed (exact in
@@ -129,19 +149,52 @@ void Share::check_balance(const Particles& p) {
 void Share::rebuild(Particles& p, NeighborSearch& nb, const WallSet& walls) {
   check_balance(p);
   // Migration: each owned particle, with its springs, to the rank that owns
-  // its position now (directly, however many boundaries it crossed).
+  // its position now (directly, however many boundaries it crossed). A
+  // message (none where nothing goes) is its count, then the particles in
+  // this rank's order; each buffer is reserved at its size. The particles
+  // that stay are copied here, not packed.
+  std::vector<std::vector<std::uint32_t>> leaving(static_cast<std::size_t>(size_));
+  for (std::uint32_t i = 0; i < p.size(); ++i)
+    if (owned_[i]) leaving[std::size_t(dec_.owner(p.x[i]))].push_back(i);
   std::vector<Bytes> to(static_cast<std::size_t>(size_));
-  for (std::uint32_t i = 0; i < p.size(); ++i) {
-    if (!owned_[i]) continue;
-    Packer out(to[std::size_t(dec_.owner(p.x[i]))]);
-    put_particle(out, p, i, gear_);
-    put_springs(out, p, nb, i);
+  for (std::size_t r = 0; r < to.size(); ++r) {
+    if (leaving[r].empty() || int(r) == me_) continue;
+    pack_measured(to[r], [&](auto& out) {
+      out.put(std::uint64_t(leaving[r].size()));
+      for (std::uint32_t i : leaving[r]) {
+        put_particle(out, p, i, gear_);
+        put_springs(out, p, nb, i);
+      }
+    });
+    free_memory(leaving[r]);
   }
   Particles local;
   PairSprings pair_springs;
   std::unordered_map<PairKey, Vec3, PairHash> wall_springs;  // (id, element)
-  for (const Bytes& b : all_to_all(to, comm_)) {
+  std::vector<Bytes> from = all_to_all(std::move(to), comm_);
+  const std::vector<std::uint32_t>& staying = leaving[std::size_t(me_)];
+  reserve_particles(local, counted(from) + staying.size(), gear_);
+  Bytes one;  // a staying particle on its way from p to local
+  for (int r = 0; r < size_; ++r) {
+    if (r == me_) {
+      for (std::uint32_t i : staying) {
+        one.clear();
+        Packer out(one);
+        put_particle(out, p, i, gear_);
+        Unpacker in(one);
+        get_particle(in, local, gear_);
+        each_spring(
+            p, nb, i, [&](const PairKey& k, const Vec3& s) { pair_springs[k] = s; },
+            [&](std::uint32_t el, const Vec3& s) {
+              wall_springs[PairKey{p.id[i], el}] = s;
+            });
+      }
+      continue;
+    }
+    Bytes& b = from[std::size_t(r)];
+    if (b.empty()) continue;
     Unpacker in(b);
+    in.get<std::uint64_t>();
     while (!in.done()) {
       get_particle(in, local, gear_);
       for (auto k = in.get<std::uint32_t>(); k > 0; --k) {
@@ -153,11 +206,12 @@ void Share::rebuild(Particles& p, NeighborSearch& nb, const WallSet& walls) {
         wall_springs[PairKey{local.id.back(), el}] = in.get<Vec3>();
       }
     }
+    free_memory(b);
   }
+  free_memory(leaving[std::size_t(me_)]);
   // Ghosts: copies of the owned particles to every rank within the cutoff.
   const std::size_t n_owned = local.size();
-  for (auto& b : to)
-    b.clear();
+  std::vector<std::vector<std::uint32_t>> copies(static_cast<std::size_t>(size_));
   std::vector<int> near;
   double box[6] = {-INFINITY, -INFINITY, -INFINITY, -INFINITY, -INFINITY, -INFINITY};
   for (std::uint32_t i = 0; i < n_owned; ++i) {
@@ -166,16 +220,28 @@ void Share::rebuild(Particles& p, NeighborSearch& nb, const WallSet& walls) {
     box[2] = std::max(box[2], -x.z), box[3] = std::max(box[3], x.x);
     box[4] = std::max(box[4], x.y), box[5] = std::max(box[5], x.z);
     dec_.near(x, cutoff(), near);
-    for (int r : near) {
-      if (r == me_) continue;
-      Packer out(to[std::size_t(r)]);
-      put_particle(out, local, i, gear_);
-    }
+    for (int r : near)
+      if (r != me_) copies[std::size_t(r)].push_back(i);
   }
-  for (const Bytes& b : all_to_all(to, comm_)) {
+  to = std::vector<Bytes>(static_cast<std::size_t>(size_));
+  for (std::size_t r = 0; r < to.size(); ++r) {
+    if (copies[r].empty()) continue;
+    pack_measured(to[r], [&](auto& out) {
+      out.put(std::uint64_t(copies[r].size()));
+      for (std::uint32_t i : copies[r])
+        put_particle(out, local, i, gear_);
+    });
+    free_memory(copies[r]);
+  }
+  from = all_to_all(std::move(to), comm_);
+  reserve_particles(local, counted(from), gear_);
+  for (Bytes& b : from) {
+    if (b.empty()) continue;
     Unpacker in(b);
+    in.get<std::uint64_t>();
     while (!in.done())
       get_particle(in, local, gear_);
+    free_memory(b);
   }
   max_all(box, 6, comm_);
   RankShare share;
