@@ -133,9 +133,10 @@ int update_key_tables(const std::vector<std::string>& docs) {
 
 int run(const std::string& file, const std::vector<std::string>& sets, RunOptions opt) {
   // The scenario's text is kept in the run's checkpoints, for demix resume.
-  const ScenarioSource source = load_scenario_source(file, sets);
-  const Scenario sc = source.read();
-  opt.source = &source;
+  const std::optional<ScenarioSource> source = load_scenario_for_ranks(file, sets);
+  if (!source) return kExitBadInput;  // under mpirun: rank 0 said why
+  const Scenario sc = source->read();
+  opt.source = &*source;
   const Json summary = run_scenario(sc, opt);
   if (!opt.quiet)
     fmt::print("done: outputs in {}\n", opt.out_dir.empty() ? sc.output.dir : opt.out_dir);

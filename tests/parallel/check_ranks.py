@@ -248,8 +248,12 @@ def refused(work, ref):
     empty = os.path.join(work, "no-checkpoint")
     shutil.rmtree(empty, ignore_errors=True)
     os.makedirs(empty)
+    syntax = os.path.join(HERE, "..", "bad_inputs", "toml_syntax_error.toml")
     cases = [(["run", bad, "--out", os.path.join(work, "refused")], 2,
               "cannot place 500 particles"),
+             (["run", syntax, "--out", os.path.join(work, "refused")], 2, "toml_syntax_error.toml:4:"),
+             (["run", bad, "--set", "material.friction=-1", "--out",
+               os.path.join(work, "refused")], 2, "must be >= 0"),
              (["resume", empty], 2, "no checkpoint"),
              (["resume", ref], 0, "nothing to resume")]
     for args, code, text in cases:

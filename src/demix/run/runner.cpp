@@ -582,6 +582,22 @@ std::optional<ScenarioSource> share_source(const ScenarioSource* source) {
 
 }  // namespace
 
+std::optional<ScenarioSource> load_scenario_for_ranks(const std::string& file,
+                                                      const std::vector<std::string>& sets) {
+  if (!parallel::active()) return load_scenario_source(file, sets);
+  if (parallel::rank() != 0) return share_source(nullptr);
+  std::optional<ScenarioSource> source;
+  try {
+    source = load_scenario_source(file, sets);
+    (void)source->read();  // its errors too are rank 0's alone
+  } catch (...) {
+    share_source(nullptr);  // the others stop; this rank says why
+    throw;
+  }
+  share_source(&*source);
+  return source;
+}
+
 std::optional<Json> resume_run(const std::string& dir, const RunOptions& opt) {
   if (parallel::rank() != 0) {
     const std::optional<ScenarioSource> source = share_source(nullptr);

@@ -9,6 +9,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "demix/io/json.hpp"
 #include "demix/scenario/scenario.hpp"
@@ -26,6 +27,14 @@ struct RunOptions {
   /// that `demix resume` reads it again. None: no checkpoints are written.
   const ScenarioSource* source = nullptr;
 };
+
+/// The scenario of `demix run FILE --set ...` (load_scenario_source). Under
+/// mpirun rank 0 alone reads the file and checks it (ScenarioSource::read),
+/// then hands its source to the other ranks, so that a bad scenario is
+/// reported once: rank 0 throws the InputError, the others get nothing and
+/// stop without a word.
+std::optional<ScenarioSource> load_scenario_for_ranks(const std::string& file,
+                                                      const std::vector<std::string>& sets);
 
 /// Runs the scenario and returns the summary that was written. Throws
 /// InputError (bad scenario or particle file) or RunError (the run failed:
