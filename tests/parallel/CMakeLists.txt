@@ -1,5 +1,5 @@
 # Runs over MPI ranks (check_ranks.py, through mpirun and the real binary):
-# scenarios/paper.toml, shortened (0.1 s of settling, 0.05 s of stirring),
+# scenarios/paper.toml with 0.3 s of stirring (after its own settling),
 # gives byte-identical outputs serially and on 1-4 ranks, each with 1 and 2
 # threads per rank (issue 12's matrix); a run killed under 2 ranks resumes
 # under 3 to the same bytes; the drum (a rotating STL mesh) on 2 ranks gives

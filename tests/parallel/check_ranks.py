@@ -7,7 +7,7 @@ usage: check_ranks.py DEMIX MPIRUN WORKDIR serial
        check_ranks.py DEMIX MPIRUN WORKDIR drum
        check_ranks.py DEMIX MPIRUN WORKDIR validate
 
-serial      the reference: scenarios/paper.toml, shortened (SETS), serially,
+serial      the reference: scenarios/paper.toml, 0.3 s of stirring (SETS), serially,
             one thread (WORKDIR/serial), and again with two threads, which
             must give the same bytes
 identical   the same run under mpirun -np RANKS with THREADS threads per
@@ -31,11 +31,12 @@ validate    demix validate --ranks N (1-4) reports the decomposition of the
             those of the placed particles (particles_initial.csv of a run
             without settling) in the boxes it prints
 
-The paper's run is short, so that the whole matrix takes a few minutes on
-two cores, yet the ranks' work is the run's: 0.1 s of preparation (the bed
-falls from its random placement through every cut) and 0.05 s of stirring,
-about 11 700 steps and 250 list rebuilds, each a migration, with a sample
-every 0.01 s (each gathers the whole system on rank 0).
+The paper's run as issue 12 names it (`--set simulation.duration=0.3`):
+its own preparation (1.0 s: the bed falls from its random placement
+through every cut and settles) and 0.3 s of stirring, 101 816 steps and
+1 936 list rebuilds, each a migration, 7 of them with new cuts on 4 ranks,
+and a sample every 0.05 s of the production (each gathers the whole system
+on rank 0). The matrix takes about 3.5 minutes on two cores.
 """
 import csv
 import filecmp
@@ -52,8 +53,9 @@ import time
 HERE = os.path.dirname(os.path.abspath(__file__))
 SCENARIO = os.path.join(HERE, "..", "..", "scenarios", "paper.toml")
 DRUM = os.path.join(HERE, "..", "..", "scenarios", "drum.toml")
-SETS = ["--set", "simulation.duration=0.05", "--set", "preparation.min_time=0.05",
-        "--set", "preparation.max_time=0.1", "--set", "output.sample_interval=0.01"]
+# Issue 12's check as it is written: the paper's scenario, its own settling,
+# then 0.3 s of stirring.
+SETS = ["--set", "simulation.duration=0.3"]
 # 200 spheres, a short settling, then 0.2 s of a drum spun up within 0.1 s
 # to 6 rad/s (about a radian of rotation: the bed slides on the turning mesh
 # and crosses the vertical cut of two ranks).
