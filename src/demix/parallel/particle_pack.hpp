@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <string_view>
 #include <type_traits>
+#include <vector>
 
 #include "demix/parallel/comm.hpp"
 #include "demix/particles/particles.hpp"
@@ -28,6 +29,19 @@ void put_particle(Out& out, Particles& p, std::size_t i, bool gear) {
 inline void reserve_particles(Particles& p, std::size_t n, bool gear) {
   p.for_each_field([&](std::string_view name, auto& f) {
     if (gear || !is_derivative(name)) f.reserve(f.size() + n);
+  });
+}
+
+/// Keeps the particles `rows` of p (indices in increasing order), in that
+/// order: each field compacted in place, in one pass over it.
+inline void keep_particles(Particles& p, const std::vector<std::uint32_t>& rows) {
+  const std::size_t n = p.size();
+  p.for_each_field([&](std::string_view, auto& f) {
+    if (f.size() != n) return;  // a field the integrator does not use (empty)
+    std::size_t k = 0;
+    for (const std::uint32_t i : rows)
+      f[k++] = f[i];
+    f.resize(k);
   });
 }
 

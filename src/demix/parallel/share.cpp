@@ -168,31 +168,27 @@ void Share::rebuild(Particles& p, NeighborSearch& nb, const WallSet& walls) {
     });
     free_memory(leaving[r]);
   }
-  Particles local;
   PairSprings pair_springs;
   std::unordered_map<PairKey, Vec3, PairHash> wall_springs;  // (id, element)
   std::vector<Bytes> from = all_to_all(std::move(to), comm_);
-  const std::vector<std::uint32_t>& staying = leaving[std::size_t(me_)];
-  reserve_particles(local, counted(from) + staying.size(), gear_);
-  Bytes one;  // a staying particle on its way from p to local
+  // The particles that stay keep their place in p, which is compacted to
+  // them (their springs taken first, from the old lists); those that arrive
+  // follow. The order does not matter: the lists' rebuild sorts the share
+  // by cell and id.
+  std::vector<std::uint32_t>& staying = leaving[std::size_t(me_)];
+  for (const std::uint32_t i : staying)
+    each_spring(
+        p, nb, i, [&](const PairKey& k, const Vec3& s) { pair_springs[k] = s; },
+        [&](std::uint32_t el, const Vec3& s) {
+          wall_springs[PairKey{p.id[i], el}] = s;
+        });
+  Particles local = std::move(p);
+  keep_particles(local, staying);
+  free_memory(staying);
+  reserve_particles(local, counted(from), gear_);
   for (int r = 0; r < size_; ++r) {
-    if (r == me_) {
-      for (std::uint32_t i : staying) {
-        one.clear();
-        Packer out(one);
-        put_particle(out, p, i, gear_);
-        Unpacker in(one);
-        get_particle(in, local, gear_);
-        each_spring(
-            p, nb, i, [&](const PairKey& k, const Vec3& s) { pair_springs[k] = s; },
-            [&](std::uint32_t el, const Vec3& s) {
-              wall_springs[PairKey{p.id[i], el}] = s;
-            });
-      }
-      continue;
-    }
     Bytes& b = from[std::size_t(r)];
-    if (b.empty()) continue;
+    if (r == me_ || b.empty()) continue;
     Unpacker in(b);
     in.get<std::uint64_t>();
     while (!in.done()) {
@@ -208,7 +204,6 @@ void Share::rebuild(Particles& p, NeighborSearch& nb, const WallSet& walls) {
     }
     free_memory(b);
   }
-  free_memory(leaving[std::size_t(me_)]);
   // Ghosts: copies of the owned particles to every rank within the cutoff.
   const std::size_t n_owned = local.size();
   std::vector<std::vector<std::uint32_t>> copies(static_cast<std::size_t>(size_));
