@@ -152,7 +152,7 @@ void Share::rebuild(Particles& p, NeighborSearch& nb, const WallSet& walls) {
   // its position now (directly, however many boundaries it crossed). A
   // message (none where nothing goes) is its count, then the particles in
   // this rank's order; each buffer is reserved at its size. The particles
-  // that stay are copied here, not packed.
+  // that stay are not packed: they stay in place (below).
   std::vector<std::vector<std::uint32_t>> leaving(static_cast<std::size_t>(size_));
   for (std::uint32_t i = 0; i < p.size(); ++i)
     if (owned_[i]) leaving[std::size_t(dec_.owner(p.x[i]))].push_back(i);
