@@ -54,8 +54,8 @@ set_tests_properties(parallel.validate PROPERTIES LABELS parallel TIMEOUT 600
 # The byte transfers, and the halo exchange and migration against the serial
 # engine (unit/), on 3 and 4 ranks.
 find_package(GTest REQUIRED)
-add_executable(demix_parallel_tests unit/main.cpp unit/comm_test.cpp unit/halo_test.cpp
-                                    unit/particle_pack_test.cpp)
+add_executable(demix_parallel_tests unit/main.cpp unit/comm_test.cpp unit/decomposition_test.cpp
+                                    unit/halo_test.cpp unit/particle_pack_test.cpp)
 target_link_libraries(demix_parallel_tests PRIVATE demix_lib GTest::gtest)
 foreach(ranks 3 4)
   add_test(NAME parallel.halo.ranks${ranks}
