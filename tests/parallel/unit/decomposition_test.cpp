@@ -64,13 +64,18 @@ TEST(Decomposition, RcbCutsTheLongestSideIntoEqualCounts) {
 }
 
 TEST(Decomposition, OwnersBoxesAndNearAgree) {
-  // 8 subdomains of a 2 × 1 × 1 m bed, points off the lattice
-  // too: each point's owner's box holds it and no other box has it inside,
-  // and near() lists exactly the boxes within reach of it along each axis.
+  // 8 subdomains of a 2 × 1 × 1 m bed, 250 points each (every cut falls
+  // between planes of points); at the points and off them, each point's
+  // owner's box holds it and no other box has it inside, and near() lists
+  // exactly the boxes within reach of it along each axis.
   const std::vector<Vec3> pts = lattice(20, 10, 10);
   const int parts = 8;
   Decomposition d(MPI_COMM_SELF, parts);
   d.balance(pts);
+  std::vector<int> count(parts, 0);
+  for (const Vec3& x : pts)
+    ++count[std::size_t(d.owner(x))];
+  EXPECT_EQ(count, std::vector<int>(parts, 250));
   std::vector<Vec3> lo(parts), hi(parts);
   for (int r = 0; r < parts; ++r)
     d.box(r, lo[std::size_t(r)], hi[std::size_t(r)]);
