@@ -13,8 +13,11 @@ serial      the reference: scenarios/paper.toml, 0.3 s of stirring (SETS), seria
 identical   the same run under mpirun -np RANKS with THREADS threads per
             rank: every output byte-identical to the reference's, and
             summary.json's measures equal; summary.json reports the ranks and
-            threads, and new cuts (particles crossed the boundaries and
-            migrated at the rebuilds until the ranks were unbalanced)
+            threads. 3 ranks balance their particles (neighbor.rebalance_by),
+            and report new cuts (particles crossed the boundaries and
+            migrated at the rebuilds until the ranks were unbalanced); the
+            others balance their measured time, with cuts that differ from
+            run to run
 resume      the run under 2 ranks, once it has written a checkpoint of the
             production: a resume beside its ranks is refused (exit 2, the
             folder is claimed); then killed (SIGKILL, every process) and
@@ -103,6 +106,8 @@ def measures(summary):
     s["preparation"] = {k: v for k, v in s["preparation"].items()
                         if k not in ("wall_seconds", "particle_steps_per_second")}
     s["scenario"] = {k: v for k, v in s["scenario"].items() if k != "output"}
+    s["scenario"]["neighbor"] = {k: v for k, v in s["scenario"]["neighbor"].items()
+                                 if not k.startswith("rebalance_")}
     return s
 
 
@@ -144,13 +149,17 @@ def main():
         return refused(work, ref)
     ranks, threads = int(sys.argv[5]), int(sys.argv[6])
     out = os.path.join(work, f"ranks{ranks}-threads{threads}")
-    demix_run(out, threads, ranks)
+    # 3 ranks balance their particles, the others their measured time (the
+    # default): the cuts of the first are the same in every run.
+    by_particles = ranks == 3
+    demix_run(out, threads, ranks,
+              sets=SETS + (["--set", "neighbor.rebalance_by=particles"] if by_particles else []))
     same(ref, out, f"{ranks} ranks x {threads} threads")
     s = summary(out)
     if s.get("ranks") != ranks or s.get("threads_per_rank") != threads:
         fail(f"summary.json reports ranks {s.get('ranks')}, threads_per_rank "
              f"{s.get('threads_per_rank')}; expected {ranks}, {threads}")
-    if ranks > 1 and s["load_imbalance"]["rebalances"] < 1:
+    if by_particles and s["load_imbalance"]["rebalances"] < 1:
         fail(f"no new cuts in the run: the particles did not cross the ranks' boundaries enough "
              f"({s['load_imbalance']})")
     print(f"{ranks} ranks x {threads} threads: identical to the serial run "

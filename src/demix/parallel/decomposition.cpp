@@ -2,6 +2,7 @@
 
 #include <zoltan.h>
 
+#include <algorithm>
 #include <cfloat>
 #include <stdexcept>
 #include <string>
@@ -11,17 +12,23 @@ namespace demix::parallel {
 namespace {
 
 // Zoltan's query functions: the points of the process, as objects with one
-// id entry (their index) and three coordinates.
+// id entry (their index), their weight if any and three coordinates.
+struct Points {
+  const std::vector<Vec3>& x;
+  const std::vector<float>* weights;
+};
+
 int count_points(void* data, int* err) {
   *err = ZOLTAN_OK;
-  return int(static_cast<const std::vector<Vec3>*>(data)->size());
+  return int(static_cast<const Points*>(data)->x.size());
 }
 
-void list_points(void* data, int, int, ZOLTAN_ID_PTR gids, ZOLTAN_ID_PTR lids, int, float*,
-                 int* err) {
-  const auto& pts = *static_cast<const std::vector<Vec3>*>(data);
-  for (std::size_t i = 0; i < pts.size(); ++i)
+void list_points(void* data, int, int, ZOLTAN_ID_PTR gids, ZOLTAN_ID_PTR lids, int weight_dim,
+                 float* weights, int* err) {
+  const Points& pts = *static_cast<const Points*>(data);
+  for (std::size_t i = 0; i < pts.x.size(); ++i)
     gids[i] = lids[i] = ZOLTAN_ID_TYPE(i);
+  if (weight_dim == 1) std::copy(pts.weights->begin(), pts.weights->end(), weights);
   *err = ZOLTAN_OK;
 }
 
@@ -32,7 +39,7 @@ int dimensions(void*, int* err) {
 
 void coordinates(void* data, int, int, int n, ZOLTAN_ID_PTR, ZOLTAN_ID_PTR lids, int, double* xyz,
                  int* err) {
-  const auto& pts = *static_cast<const std::vector<Vec3>*>(data);
+  const std::vector<Vec3>& pts = static_cast<const Points*>(data)->x;
   for (int k = 0; k < n; ++k) {
     const Vec3& p = pts[lids[k]];
     xyz[3 * k] = p.x, xyz[3 * k + 1] = p.y, xyz[3 * k + 2] = p.z;
@@ -64,6 +71,9 @@ Decomposition::Decomposition(MPI_Comm comm, int parts) : parts_(parts) {
   Zoltan_Set_Param(zz_, "OBJ_WEIGHT_DIM", "0");
   Zoltan_Set_Param(zz_, "RETURN_LISTS", "NONE");
   Zoltan_Set_Param(zz_, "KEEP_CUTS", "1");
+  // RCB stops its search for each cut within this imbalance (Zoltan's
+  // default 1.1 would leave up to 10 %): under the 3 % that calls new cuts.
+  Zoltan_Set_Param(zz_, "IMBALANCE_TOL", "1.01");
   Zoltan_Set_Param(zz_, "RCB_OUTPUT_LEVEL", "0");
   Zoltan_Set_Param(zz_, "NUM_GLOBAL_PARTS", std::to_string(parts).c_str());
   procs_.resize(std::size_t(parts) + 1);
@@ -74,8 +84,12 @@ Decomposition::~Decomposition() {
   Zoltan_Destroy(&zz_);
 }
 
-void Decomposition::balance(const std::vector<Vec3>& points) {
-  void* data = const_cast<std::vector<Vec3>*>(&points);
+void Decomposition::balance(const std::vector<Vec3>& points, const std::vector<float>* weights) {
+  if (weights && weights->size() != points.size())
+    throw std::invalid_argument("Decomposition::balance: one weight per point");
+  Zoltan_Set_Param(zz_, "OBJ_WEIGHT_DIM", weights ? "1" : "0");
+  Points pts{points, weights};
+  void* data = &pts;
   Zoltan_Set_Num_Obj_Fn(zz_, count_points, data);
   Zoltan_Set_Obj_List_Fn(zz_, list_points, data);
   Zoltan_Set_Num_Geom_Fn(zz_, dimensions, data);

@@ -1,8 +1,8 @@
 // The decomposition of space into subdomains, one per rank: Zoltan's
 // recursive coordinate bisection (RCB) over the particles' positions, so
-// that each subdomain holds about as many particles whatever part of the box
-// the material fills. Subdomains are boxes (the cuts are planes); a point
-// belongs to exactly one.
+// that each subdomain holds about as many particles (or as much of their
+// weight) whatever part of the box the material fills. Subdomains are boxes (the cuts are planes);
+// a point belongs to exactly one.
 #pragma once
 
 #include <mpi.h>
@@ -24,8 +24,9 @@ class Decomposition {
   Decomposition& operator=(const Decomposition&) = delete;
 
   /// New cuts that balance the number of points (each process passes its
-  /// own; collective).
-  void balance(const std::vector<Vec3>& points);
+  /// own; collective), or their total weight if `weights` (one per point,
+  /// > 0) is given: by every process or by none.
+  void balance(const std::vector<Vec3>& points, const std::vector<float>* weights = nullptr);
   /// The subdomain (rank) holding x.
   int owner(const Vec3& x) const;
   /// The subdomains within `reach` (m) of x along each axis (the box of

@@ -5,9 +5,8 @@
 
 namespace demix::parallel {
 
-Ranks::Ranks(WallSet walls, SimulationConfig config, double rebalance_above)
-    : share_(MPI_COMM_WORLD, config.skin, config.integrator == IntegratorKind::kGear6,
-             rebalance_above),
+Ranks::Ranks(WallSet walls, SimulationConfig config, Rebalance rebalance)
+    : share_(MPI_COMM_WORLD, config.skin, config.integrator == IntegratorKind::kGear6, rebalance),
       local_(std::move(walls), std::move(config), share_) {}
 
 Ranks::~Ranks() {
@@ -24,8 +23,14 @@ ForceStats Ranks::step(const StepClock& clock) {
   Command c{Code::kStep, clock};
   broadcast(c);
   local_.set_clock(clock);
-  local_.step();
+  step_share();
   return local_.last_forces();
+}
+
+void Ranks::step_share() {
+  share_.begin_step();
+  local_.step();
+  share_.end_step();
 }
 
 void Ranks::gather(Particles& p, NeighborSearch& nb) {
@@ -57,7 +62,7 @@ void Ranks::follow() {
     switch (c.code) {
       case Code::kStep:
         local_.set_clock(c.clock);
-        local_.step();
+        step_share();
         break;
       case Code::kGather:
         share_.gather(local_.particles(), local_.neighbors(), nullptr, nullptr);

@@ -14,7 +14,7 @@ namespace demix::parallel {
 class Ranks final : public RemoteRanks {
  public:
   /// On every rank (MPI_COMM_WORLD), with the run's walls and configuration.
-  Ranks(WallSet walls, SimulationConfig config, double rebalance_above);
+  Ranks(WallSet walls, SimulationConfig config, Rebalance rebalance);
   /// Rank 0: the others stop serving.
   ~Ranks() override;
   Ranks(const Ranks&) = delete;
@@ -38,6 +38,8 @@ class Ranks final : public RemoteRanks {
     StepClock clock;
   };
   void broadcast(Command& c);
+  /// A step of this rank's share, its compute time counted for the balance.
+  void step_share();
   void follow();
 
   Share share_;

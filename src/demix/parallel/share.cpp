@@ -94,8 +94,8 @@ void reduce_stats(void* in, void* inout, int* len, MPI_Datatype*) {
 
 }  // namespace
 
-Share::Share(MPI_Comm comm, double skin, bool gear, double rebalance_above)
-    : comm_(comm), skin_(skin), gear_(gear), rebalance_above_(rebalance_above), dec_(comm, [&] {
+Share::Share(MPI_Comm comm, double skin, bool gear, Rebalance rebalance)
+    : comm_(comm), skin_(skin), gear_(gear), rebalance_(rebalance), dec_(comm, [&] {
         int n = 1;
         MPI_Comm_size(comm, &n);
         return n;
@@ -112,11 +112,31 @@ Share::~Share() {
   MPI_Type_free(&stats_type_);
 }
 
+template <class F>
+decltype(auto) Share::waiting(F&& f) {
+  struct Count {
+    double& waited;
+    double start = MPI_Wtime();
+    ~Count() { waited += MPI_Wtime() - start; }
+  } count{waited_};
+  return f();
+}
+
+void Share::begin_step() {
+  step_start_ = MPI_Wtime();
+  waited_ = 0.0;
+}
+
+void Share::end_step() {
+  busy_ += MPI_Wtime() - step_start_ - waited_;
+  ++busy_steps_;
+}
+
 ForceStats Share::sum_over_ranks(const ForceStats& mine) {
   double in[3] = {double(mine.pair_contacts), double(mine.wall_contacts),
                   mine.max_relative_overlap};
   double out[3] = {0.0, 0.0, 0.0};
-  MPI_Reduce(in, out, 1, stats_type_, stats_op_, 0, comm_);
+  waiting([&] { MPI_Reduce(in, out, 1, stats_type_, stats_op_, 0, comm_); });
   if (me_ != 0) return mine;
   ForceStats all;
   all.pair_contacts = std::uint64_t(out[0]);
@@ -133,16 +153,46 @@ void Share::check_balance(const Particles& p) {
   std::uint64_t n = 0;
   for (std::size_t i = 0; i < p.size(); ++i)
     n += owned_[i];
-  double most = double(n);
-  max_all(&most, 1, comm_);
+  // This rank's time per owned particle and step over the interval that
+  // ends, averaged with the estimate before (the time of one interval is
+  // noisy: a time slice lost to another process counts in it).
+  if (n > 0 && busy_steps_ > 0) {
+    const double c = busy_ / (double(n) * double(busy_steps_));
+    cost_ = cost_ > 0.0 ? 0.5 * (cost_ + c) : c;
+  }
+  busy_ = 0.0, busy_steps_ = 0;
+  // Every rank decides from the same gathered numbers: all take the same
+  // decision.
+  const double mine_in[2] = {double(n), cost_};
+  std::vector<double> all(2 * std::size_t(size_));
+  waiting([&] { MPI_Allgather(mine_in, 2, MPI_DOUBLE, all.data(), 2, MPI_DOUBLE, comm_); });
+  double most = 0.0, cost_sum = 0.0;
+  int costed = 0;
+  for (int r = 0; r < size_; ++r) {
+    most = std::max(most, all[2 * std::size_t(r)]);
+    if (all[2 * std::size_t(r) + 1] > 0.0) cost_sum += all[2 * std::size_t(r) + 1], ++costed;
+  }
   const double mean = double(n_global_) / double(size_);
   const double ratio = mean > 0.0 ? most / mean : 1.0;
   imbalance_.add(ratio);
-  if (!(ratio > rebalance_above_)) return;
+  // A rank without an estimate yet (it owned nothing) counts at the mean.
+  const double mean_cost = costed ? cost_sum / costed : 0.0;
+  double load_most = 0.0, load_sum = 0.0;
+  for (int r = 0; r < size_; ++r) {
+    const double c = all[2 * std::size_t(r) + 1];
+    const double load = all[2 * std::size_t(r)] * (c > 0.0 ? c : mean_cost);
+    load_most = std::max(load_most, load), load_sum += load;
+  }
+  const bool by_time = rebalance_.by_time && mean_cost > 0.0;
+  const double uneven = by_time ? (load_sum > 0.0 ? load_most * size_ / load_sum : 1.0) : ratio;
+  if (!(uneven > rebalance_.above)) return;
   std::vector<Vec3> mine;
   for (std::size_t i = 0; i < p.size(); ++i)
     if (owned_[i]) mine.push_back(p.x[i]);
-  dec_.balance(mine);
+  // Each particle weighs its rank's time per particle (relative to the mean).
+  const std::vector<float> weights(by_time ? mine.size() : 0,
+                                   float((cost_ > 0.0 ? cost_ : mean_cost) / mean_cost));
+  dec_.balance(mine, by_time ? &weights : nullptr);
   ++imbalance_.rebalances;
 }
 
@@ -170,7 +220,7 @@ void Share::rebuild(Particles& p, NeighborSearch& nb, const WallSet& walls) {
   }
   PairSprings pair_springs;
   std::unordered_map<PairKey, Vec3, PairHash> wall_springs;  // (id, element)
-  std::vector<Bytes> from = all_to_all(std::move(to), comm_);
+  std::vector<Bytes> from = waiting([&] { return all_to_all(std::move(to), comm_); });
   // The particles that stay keep their place in p, which is compacted to
   // them (their springs taken first, from the old lists); those that arrive
   // follow. The order does not matter: the lists' rebuild sorts the share
@@ -228,7 +278,7 @@ void Share::rebuild(Particles& p, NeighborSearch& nb, const WallSet& walls) {
     });
     free_memory(copies[r]);
   }
-  from = all_to_all(std::move(to), comm_);
+  from = waiting([&] { return all_to_all(std::move(to), comm_); });
   reserve_particles(local, counted(from), gear_);
   for (Bytes& b : from) {
     if (b.empty()) continue;
@@ -238,7 +288,7 @@ void Share::rebuild(Particles& p, NeighborSearch& nb, const WallSet& walls) {
       get_particle(in, local, gear_);
     free_memory(b);
   }
-  max_all(box, 6, comm_);
+  waiting([&] { max_all(box, 6, comm_); });
   RankShare share;
   share.lo = {-box[0], -box[1], -box[2]};
   share.hi = {box[3], box[4], box[5]};
@@ -317,7 +367,7 @@ double Share::refresh_ghosts(Particles& p, double moved) {
     req.emplace_back();
     MPI_Isend(l.out.data(), int(l.out.size()), MPI_DOUBLE, l.rank, kTag, comm_, &req.back());
   }
-  MPI_Waitall(int(req.size()), req.data(), MPI_STATUSES_IGNORE);
+  waiting([&] { MPI_Waitall(int(req.size()), req.data(), MPI_STATUSES_IGNORE); });
   for (Link& l : links_) {
     const double* in = l.in.data();
     for (std::uint32_t i : l.recv)

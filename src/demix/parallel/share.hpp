@@ -37,11 +37,21 @@ struct Imbalance {
   double mean() const { return samples ? sum / double(samples) : 0.0; }
 };
 
+/// When the subdomains are cut anew, at a list rebuild: where the ranks'
+/// loads are uneven, max/mean above `above`. A rank's load is either its
+/// measured compute time since the last rebuild (its steps' time without its
+/// waits for the others, averaged over the rebuilds with the previous
+/// estimate), which the new cuts then balance, each particle weighing its
+/// rank's time per particle; or the particles it owns. The results are the
+/// same bits for any cuts.
+struct Rebalance {
+  double above = 1.03;
+  bool by_time = true;
+};
+
 class Share final : public RankDomain {
  public:
-  /// rebalance_above: new cuts at a rebuild whose max/mean particles per
-  /// rank exceeds it.
-  Share(MPI_Comm comm, double skin, bool gear, double rebalance_above);
+  Share(MPI_Comm comm, double skin, bool gear, Rebalance rebalance);
   ~Share() override;
   Share(const Share&) = delete;
   Share& operator=(const Share&) = delete;
@@ -58,6 +68,11 @@ class Share final : public RankDomain {
   /// The owned particles of every share, their lists and springs, into rank
   /// 0's whole system (null on the others), in the serial order. Collective.
   void gather(Particles& p, const NeighborSearch& nb, Particles* whole, NeighborSearch* whole_nb);
+
+  /// Around each step of the share (a step's ghost refresh and force
+  /// pass, and the rebuild, count their waits for the other ranks apart).
+  void begin_step();
+  void end_step();
 
   const Imbalance& imbalance() const { return imbalance_; }
   void set_imbalance(const Imbalance& i) { imbalance_ = i; }
@@ -78,12 +93,20 @@ class Share final : public RankDomain {
   void plan_links(const Particles& p, const NeighborSearch& nb);
   /// The imbalance of the interval that ends; new cuts if above the threshold.
   void check_balance(const Particles& p);
+  /// f(), its time counted as waiting for the other ranks, not as work.
+  template <class F>
+  decltype(auto) waiting(F&& f);
 
   MPI_Comm comm_;
   int me_ = 0, size_ = 1;
   double skin_;
   bool gear_;
-  double rebalance_above_;
+  Rebalance rebalance_;
+  // This rank's compute time (s): since the last balance check, over how
+  // many steps, and the step now; its estimate per owned particle and step.
+  double busy_ = 0.0, step_start_ = 0.0, waited_ = 0.0;
+  std::uint64_t busy_steps_ = 0;
+  double cost_ = 0.0;
   Decomposition dec_;
   std::uint64_t n_global_ = 0;
   double r_max_ = 0.0;

@@ -506,13 +506,17 @@ Prepared prepare_for_ranks(const Scenario& sc) {
   return p;
 }
 
+parallel::Rebalance rebalance(const Scenario& sc) {
+  return {sc.neighbor.rebalance_imbalance, sc.neighbor.rebalance_by == BalanceBy::kTime};
+}
+
 /// The ranks other than 0: their share of the run, until rank 0 stops them.
 void serve_rank0(const Scenario& sc) {
   const std::optional<parallel::Bytes> config = parallel::from_rank0(std::nullopt);
   if (!config) return;  // rank 0 could not set the run up, and says why
   static_assert(std::is_trivially_copyable_v<SimulationConfig>);
   parallel::Ranks ranks(make_walls(sc), parallel::Unpacker(*config).get<SimulationConfig>(),
-                        sc.neighbor.rebalance_imbalance);
+                        rebalance(sc));
   ranks.serve();
 }
 
@@ -530,8 +534,7 @@ Json run(const Scenario& sc, const RunOptions& opt, Checkpoint* resume) {
   Prepared prepared = prepare_for_ranks(sc);
   std::optional<parallel::Ranks> ranks;
   if (parallel::active())
-    ranks.emplace(make_walls(sc), make_config(sc, prepared.derived),
-                  sc.neighbor.rebalance_imbalance);
+    ranks.emplace(make_walls(sc), make_config(sc, prepared.derived), rebalance(sc));
   Run r(sc, opt, std::move(prepared));
   if (ranks) r.attach(*ranks);
   if (resume)

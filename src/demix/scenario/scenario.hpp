@@ -46,6 +46,16 @@ inline const std::array<schema::Option<RadiusDistribution>, 1> kRadiusDistributi
     {"uniform", RadiusDistribution::kUniform, "radii drawn uniformly in [min, max] (seeded)"},
 }};
 
+/// What the subdomains of an MPI run balance (neighbor.rebalance_by).
+enum class BalanceBy { kTime, kParticles };
+inline const std::array<schema::Option<BalanceBy>, 2> kBalanceBy = {{
+    {"time", BalanceBy::kTime,
+     "the ranks' measured compute time: their steps' time without their waits for each other "
+     "(the cuts follow uneven work and uneven cores; they differ from run to run)"},
+    {"particles", BalanceBy::kParticles,
+     "the particles each rank owns (the same cuts in every run of the scenario)"},
+}};
+
 inline const std::array<schema::Option<Motion::Type>, 4> kMotionTypes = {{
     {Motion::type_name(Motion::Type::kStatic), Motion::Type::kStatic, "at rest"},
     {Motion::type_name(Motion::Type::kTriangle), Motion::Type::kTriangle,
@@ -415,7 +425,8 @@ struct Scenario {
 
   struct Neighbor {
     double skin = 1.0e-3;  ///< m
-    double rebalance_imbalance = 1.2;
+    double rebalance_imbalance = 1.03;
+    BalanceBy rebalance_by = BalanceBy::kTime;
 
     template <class V, class S>
     static void describe(V& v, S& s) {
@@ -431,10 +442,16 @@ struct Scenario {
             {.name = "rebalance_imbalance",
              .bounds = at_least(1.0),
              .origin = kFromDemix,
-             .doc = "Under mpirun: at a list rebuild where the most particles a rank owns exceed "
-                    "this many times the mean, the subdomains are cut anew (Zoltan RCB) to "
-                    "balance them (docs/scaling.md); no effect on the results, which are the "
-                    "same bits for any decomposition"});
+             .doc = "Under mpirun: at a list rebuild where the largest load of a rank (see "
+                    "rebalance_by) exceeds this many times the mean, the subdomains are cut anew "
+                    "(Zoltan RCB) to balance the loads (docs/scaling.md); no effect on the "
+                    "results, which are the same bits for any decomposition"});
+      v.choice(s.rebalance_by,
+               {.name = "rebalance_by",
+                .origin = kFromDemix,
+                .doc = "under mpirun, a rank's load: its compute time per particle, estimated "
+                       "over the list rebuilds, times its particles; or its particles"},
+               kBalanceBy);
     }
   } neighbor;
 

@@ -1,5 +1,5 @@
 // parallel/decomposition: Zoltan's RCB splits the points into equal counts
-// across the longest side, every point's owner is the subdomain whose box
+// (or equal weights) across the longest side, every point's owner is the subdomain whose box
 // holds it, and near() finds exactly the subdomains within reach. Each rank
 // runs these on its own (MPI_COMM_SELF).
 #include <gtest/gtest.h>
@@ -61,6 +61,36 @@ TEST(Decomposition, RcbCutsTheLongestSideIntoEqualCounts) {
   d.box(0, lo, hi);
   EXPECT_GE(hi.y, 0.95);
   EXPECT_LE(hi.y, 1.05);
+}
+
+TEST(Decomposition, WeightedCutsBalanceTheWeight) {
+  // The 1 × 2 × 1 m lattice, each point raised by a few µm so that no two
+  // share a y (a cut through points of one y could not be told apart by
+  // owner()). The points below y = 0.5 m (500) weigh 3, the others 1: half
+  // the weight (1 500) lies below y = 0.5 m, and the cut moves there from
+  // the median y = 1 m, within RCB's tolerance (1 %).
+  std::vector<Vec3> pts = lattice(10, 20, 10);
+  for (std::size_t n = 0; n < pts.size(); ++n)
+    pts[n].y += 1e-6 * double(n % 100);
+  std::vector<float> weights;
+  for (const Vec3& x : pts)
+    weights.push_back(x.y < 0.5 ? 3.0f : 1.0f);
+  Decomposition d(MPI_COMM_SELF, 2);
+  d.balance(pts, &weights);
+  double below = 0.0;
+  for (std::size_t n = 0; n < pts.size(); ++n)
+    if (d.owner(pts[n]) == 0) below += weights[n];
+  EXPECT_NEAR(below, 1500.0, 15.0);
+  Vec3 lo, hi;
+  d.box(0, lo, hi);
+  EXPECT_GE(hi.y, 0.45);
+  EXPECT_LE(hi.y, 0.6);
+  // Without weights: the median again.
+  d.balance(pts);
+  std::vector<int> count(2, 0);
+  for (const Vec3& x : pts)
+    ++count[std::size_t(d.owner(x))];
+  EXPECT_EQ(count, (std::vector<int>{1000, 1000}));
 }
 
 TEST(Decomposition, OwnersBoxesAndNearAgree) {

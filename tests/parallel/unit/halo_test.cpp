@@ -63,10 +63,11 @@ using Watch = std::function<void(Simulation& serial, Simulation& ranked,
                                  const parallel::Decomposition& d, std::uint64_t step)>;
 
 /// Steps the system over the ranks and serially, comparing every `every`
-/// steps (rank 0; the others serve). rebalance: the imbalance threshold.
+/// steps (rank 0; the others serve). rebalance: the imbalance threshold,
+/// on particle counts (the same cuts in every run).
 void step_both(Particles p, const WallSet& walls, const SimulationConfig& cfg, int steps, int every,
                const Watch& watch = {}, double rebalance = 1.2) {
-  parallel::Ranks ranks(walls, cfg, rebalance);
+  parallel::Ranks ranks(walls, cfg, {rebalance, false});
   if (parallel::rank() != 0) return ranks.serve();
   Simulation serial(p, walls, cfg);
   Simulation ranked(std::move(p), walls, cfg);
