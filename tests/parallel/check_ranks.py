@@ -37,9 +37,11 @@ validate    demix validate --ranks N (1-4) reports the decomposition of the
 The paper's run as issue 12 names it (`--set simulation.duration=0.3`):
 its own preparation (1.0 s: the bed falls from its random placement
 through every cut and settles) and 0.3 s of stirring, 101 816 steps and
-1 936 list rebuilds, each a migration, 7 of them with new cuts on 4 ranks,
-and a sample every 0.05 s of the production (each gathers the whole system
-on rank 0). The matrix takes about 3.5 minutes on two cores.
+1 936 list rebuilds, each a migration, 33 of them with new cuts on 3 ranks
+balancing their particles (100-380 on 2 and 4 oversubscribed ranks
+balancing their time), and a sample every 0.05 s of the production (each
+gathers the whole system on rank 0). The matrix takes about 3.5 minutes on
+two cores.
 """
 import csv
 import filecmp
