@@ -1,8 +1,8 @@
 // The decomposition of space into subdomains, one per rank: Zoltan's
 // recursive coordinate bisection (RCB) over the particles' positions, so
 // that each subdomain holds about as many particles (or as much of their
-// weight) whatever part of the box the material fills. Subdomains are boxes (the cuts are planes);
-// a point belongs to exactly one.
+// weight) whatever part of the box the material fills. Subdomains are boxes
+// (the cuts are planes); a point belongs to exactly one.
 #pragma once
 
 #include <mpi.h>

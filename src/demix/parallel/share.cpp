@@ -175,7 +175,8 @@ void Share::check_balance(const Particles& p) {
   const double mean = double(n_global_) / double(size_);
   const double ratio = mean > 0.0 ? most / mean : 1.0;
   imbalance_.add(ratio);
-  // A rank without an estimate yet (it owned nothing) counts at the mean.
+  // A rank without an estimate yet (it owned nothing) counts at the mean;
+  // before any rank has one, the particles decide.
   const double mean_cost = costed ? cost_sum / costed : 0.0;
   double load_most = 0.0, load_sum = 0.0;
   for (int r = 0; r < size_; ++r) {

@@ -506,6 +506,7 @@ Prepared prepare_for_ranks(const Scenario& sc) {
   return p;
 }
 
+/// When and on what the ranks' subdomains are cut anew (neighbor.rebalance_*).
 parallel::Rebalance rebalance(const Scenario& sc) {
   return {sc.neighbor.rebalance_imbalance, sc.neighbor.rebalance_by == BalanceBy::kTime};
 }
