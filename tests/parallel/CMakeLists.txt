@@ -51,10 +51,12 @@ add_test(NAME parallel.validate COMMAND ${DEMIX_CHECK_RANKS} validate)
 set_tests_properties(parallel.validate PROPERTIES LABELS parallel TIMEOUT 600
                      ENVIRONMENT "${DEMIX_MPI_ENV}")
 
-# The byte transfers, the decomposition, the particles' packing, and the halo
-# exchange and migration against the serial engine (unit/), on 3 and 4 ranks.
+# The byte transfers, the decomposition, the load decision, the particles'
+# packing, and the halo exchange and migration against the serial engine
+# (unit/), on 3 and 4 ranks.
 find_package(GTest REQUIRED)
 add_executable(demix_parallel_tests unit/main.cpp unit/comm_test.cpp unit/decomposition_test.cpp
+                                    unit/load_balance_test.cpp
                                     unit/halo_test.cpp unit/particle_pack_test.cpp)
 target_link_libraries(demix_parallel_tests PRIVATE demix_lib GTest::gtest)
 foreach(ranks 3 4)

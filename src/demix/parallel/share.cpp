@@ -163,37 +163,19 @@ void Share::check_balance(const Particles& p) {
   busy_ = 0.0, busy_steps_ = 0;
   // Every rank decides from the same gathered numbers: all take the same
   // decision.
-  const double mine_in[2] = {double(n), cost_};
-  std::vector<double> all(2 * std::size_t(size_));
-  waiting([&] { MPI_Allgather(mine_in, 2, MPI_DOUBLE, all.data(), 2, MPI_DOUBLE, comm_); });
-  double most = 0.0, cost_sum = 0.0;
-  int costed = 0;
-  for (int r = 0; r < size_; ++r) {
-    most = std::max(most, all[2 * std::size_t(r)]);
-    if (all[2 * std::size_t(r) + 1] > 0.0) cost_sum += all[2 * std::size_t(r) + 1], ++costed;
-  }
-  const double mean = double(n_global_) / double(size_);
-  const double ratio = mean > 0.0 ? most / mean : 1.0;
-  imbalance_.add(ratio);
-  // A rank without an estimate yet (it owned nothing) counts at the mean;
-  // before any rank has one, the particles decide.
-  const double mean_cost = costed ? cost_sum / costed : 0.0;
-  double load_most = 0.0, load_sum = 0.0;
-  for (int r = 0; r < size_; ++r) {
-    const double c = all[2 * std::size_t(r) + 1];
-    const double load = all[2 * std::size_t(r)] * (c > 0.0 ? c : mean_cost);
-    load_most = std::max(load_most, load), load_sum += load;
-  }
-  const bool by_time = rebalance_.by_time && mean_cost > 0.0;
-  const double uneven = by_time ? (load_sum > 0.0 ? load_most * size_ / load_sum : 1.0) : ratio;
-  if (!(uneven > rebalance_.above)) return;
+  static_assert(sizeof(RankLoad) == 2 * sizeof(double), "gathered as two doubles");
+  const RankLoad mine_in{double(n), cost_};
+  std::vector<RankLoad> all(static_cast<std::size_t>(size_));
+  waiting([&] { MPI_Allgather(&mine_in, 2, MPI_DOUBLE, all.data(), 2, MPI_DOUBLE, comm_); });
+  const LoadDecision d = decide_load(all, n_global_, me_, rebalance_);
+  imbalance_.add(d.particles);
+  if (!d.cut) return;
   std::vector<Vec3> mine;
   for (std::size_t i = 0; i < p.size(); ++i)
     if (owned_[i]) mine.push_back(p.x[i]);
   // Each particle weighs its rank's time per particle (relative to the mean).
-  const std::vector<float> weights(by_time ? mine.size() : 0,
-                                   float((cost_ > 0.0 ? cost_ : mean_cost) / mean_cost));
-  dec_.balance(mine, by_time ? &weights : nullptr);
+  const std::vector<float> weights(d.by_time ? mine.size() : 0, d.weight);
+  dec_.balance(mine, d.by_time ? &weights : nullptr);
   ++imbalance_.rebalances;
 }
 

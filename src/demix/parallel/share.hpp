@@ -25,6 +25,7 @@
 #include "demix/engine/domain.hpp"
 #include "demix/parallel/comm.hpp"
 #include "demix/parallel/decomposition.hpp"
+#include "demix/parallel/load_balance.hpp"
 
 namespace demix::parallel {
 
@@ -35,18 +36,6 @@ struct Imbalance {
   std::uint64_t rebalances = 0;  ///< new cuts after the first
   void add(double v) { min = std::min(min, v), max = std::max(max, v), sum += v, ++samples; }
   double mean() const { return samples ? sum / double(samples) : 0.0; }
-};
-
-/// When the subdomains are cut anew, at a list rebuild: where the ranks'
-/// loads are uneven, max/mean above `above`. A rank's load is either its
-/// measured compute time since the last rebuild (its steps' time without its
-/// waits for the others, averaged over the rebuilds with the previous
-/// estimate), which the new cuts then balance, each particle weighing its
-/// rank's time per particle; or the particles it owns. The results are the
-/// same bits for any cuts.
-struct Rebalance {
-  double above = 1.03;
-  bool by_time = true;
 };
 
 class Share final : public RankDomain {
