@@ -47,6 +47,10 @@ set_tests_properties(parallel.drum PROPERTIES LABELS parallel TIMEOUT 900
 add_test(NAME parallel.refused COMMAND ${DEMIX_CHECK_RANKS} refused)
 set_tests_properties(parallel.refused PROPERTIES LABELS parallel TIMEOUT 600
                      FIXTURES_REQUIRED parallel_reference ENVIRONMENT "${DEMIX_MPI_ENV}")
+add_test(NAME parallel.stopped COMMAND ${DEMIX_CHECK_RANKS} stopped)
+set_tests_properties(parallel.stopped PROPERTIES LABELS parallel TIMEOUT 900
+                     FIXTURES_REQUIRED parallel_reference ENVIRONMENT "${DEMIX_MPI_ENV}"
+                     PROCESSORS 2)
 add_test(NAME parallel.validate COMMAND ${DEMIX_CHECK_RANKS} validate)
 set_tests_properties(parallel.validate PROPERTIES LABELS parallel TIMEOUT 600
                      ENVIRONMENT "${DEMIX_MPI_ENV}")

@@ -6,6 +6,7 @@ usage: check_ranks.py DEMIX MPIRUN WORKDIR serial
        check_ranks.py DEMIX MPIRUN WORKDIR resume
        check_ranks.py DEMIX MPIRUN WORKDIR drum
        check_ranks.py DEMIX MPIRUN WORKDIR validate
+       check_ranks.py DEMIX MPIRUN WORKDIR stopped
 
 serial      the reference: scenarios/paper.toml, 0.3 s of stirring (SETS), serially,
             one thread (WORKDIR/serial), and again with two threads, which
@@ -33,6 +34,12 @@ validate    demix validate --ranks N (1-4) reports the decomposition of the
             run's start: its counts of particles and ghosts per rank are
             those of the placed particles (particles_initial.csv of a run
             without settling) in the boxes it prints
+stopped     runs that stop while the ranks take steps on their own (up to 16
+            a command): a blow-up under 3 ranks exits 3, once, naming a
+            particle, at most 15 steps after the serial run's blow-up, with
+            no summary.json; a SIGTERM to rank 0 of a run under 2 ranks
+            exits 143 with the resume hint once, and the run resumed under
+            3 ranks is byte-identical to the reference
 
 The paper's run as issue 12 names it (`--set simulation.duration=0.3`):
 its own preparation (1.0 s: the bed falls from its random placement
@@ -149,6 +156,8 @@ def main():
         return validate(work)
     if mode == "refused":
         return refused(work, ref)
+    if mode == "stopped":
+        return stopped(work, ref)
     ranks, threads = int(sys.argv[5]), int(sys.argv[6])
     out = os.path.join(work, f"ranks{ranks}-threads{threads}")
     # 3 ranks balance their particles, the others their measured time (the
@@ -277,6 +286,73 @@ def refused(work, ref):
             fail(f"mpirun -np 3 demix {args[0]}: exit {r.returncode} (expected {code}), "
                  f"{said} times {text!r} (expected once):\n{r.stdout}{r.stderr}")
     print("refused under 3 ranks: exit 2 and one message; a complete run said so once")
+
+
+SMALL = os.path.join(HERE, "..", "resume", "small.toml")
+BLOW_UP_DT = 2.6e-3  # s: 100 times small.toml's automatic dt, forced (run_safety.py's blowup)
+BLOW_UP = re.compile(r"blow-up at t = (\S+) s: .*particles? \d+ ")
+
+
+def blown_up(out, ranks):
+    shutil.rmtree(out, ignore_errors=True)
+    cmd = [DEMIX, "run", SMALL, "--out", out, "--quiet", "--threads", "1",
+           "--set", f"simulation.dt={BLOW_UP_DT}", "--set", "simulation.force_dt=true",
+           "--set", "preparation.settle=false"]
+    if ranks:
+        cmd = [MPIRUN, "--oversubscribe", "-np", str(ranks), *cmd]
+    r = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+    said = BLOW_UP.findall(r.stdout + r.stderr)
+    if r.returncode != 3 or len(said) != 1:
+        fail(f"a blow-up under {ranks or 'no'} ranks: exit {r.returncode} (expected 3), the "
+             f"report {len(said)} times (expected once):\n{r.stdout}{r.stderr}")
+    if os.path.exists(os.path.join(out, "summary.json")):
+        fail(f"a blow-up under {ranks or 'no'} ranks wrote summary.json")
+    return float(said[0])
+
+
+def rank0_of(pids):
+    for pid in pids:
+        with open(f"/proc/{pid}/environ", "rb") as f:
+            if b"OMPI_COMM_WORLD_RANK=0" in f.read().split(b"\0"):
+                return pid
+    fail(f"no rank 0 among the processes {pids}")
+
+
+def stopped(work, ref):
+    serial = blown_up(os.path.join(work, "blow-up-serial"), 0)
+    ranked = blown_up(os.path.join(work, "blow-up-ranks3"), 3)
+    # The guard's report waits for the end of the steps taken without a
+    # command (15 more at most); the printed times have 6 digits.
+    if not serial * (1 - 1e-5) <= ranked <= (serial + 15 * BLOW_UP_DT) * (1 + 1e-5):
+        fail(f"the blow-up under 3 ranks at t = {ranked} s, serially at {serial} s")
+    out = os.path.join(work, "sigterm")
+    shutil.rmtree(out, ignore_errors=True)
+    cmd = [MPIRUN, "--oversubscribe", "-np", "2", DEMIX, "run", SCENARIO, *SETS, "--out", out,
+           "--quiet", "--threads", "1"]
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         start_new_session=True)
+    series = os.path.join(out, "timeseries.csv.part")
+    deadline = time.time() + 1500
+    while time.time() < deadline and p.poll() is None:
+        try:
+            with open(series) as f:
+                if sum(1 for _ in f) >= 3:
+                    break
+        except OSError:
+            pass
+        time.sleep(0.02)
+    if p.poll() is not None:
+        fail(f"the run ended (exit {p.returncode}) before it could be stopped")
+    os.kill(rank0_of(processes_writing(out)), signal.SIGTERM)
+    stdout, stderr = p.communicate(timeout=600)
+    said = (stdout + stderr).count("the run's state is saved. Continue it with: demix resume")
+    if p.returncode != 143 or said != 1:
+        fail(f"SIGTERM to rank 0 of 2: exit {p.returncode} (expected 143), the hint {said} times "
+             f"(expected once):\n{stdout}{stderr}")
+    run([MPIRUN, "--oversubscribe", "-np", "3", DEMIX, "resume", out, "--quiet", "--threads", "1"])
+    same(ref, out, "stopped by SIGTERM under 2 ranks, resumed under 3")
+    print(f"a blow-up under 3 ranks at t = {ranked} s (serially {serial} s); SIGTERM under 2 "
+          "ranks: exit 143, resumed under 3 identical to the serial run")
 
 
 def processes_writing(out):
