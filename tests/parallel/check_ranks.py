@@ -34,12 +34,11 @@ validate    demix validate --ranks N (1-4) reports the decomposition of the
             run's start: its counts of particles and ghosts per rank are
             those of the placed particles (particles_initial.csv of a run
             without settling) in the boxes it prints
-stopped     runs that stop while the ranks take steps on their own (up to 16
-            a command): a blow-up under 3 ranks exits 3, once, naming a
-            particle, at most 15 steps after the serial run's blow-up, with
-            no summary.json; a SIGTERM to rank 0 of a run under 2 ranks
-            exits 143 with the resume hint once, and the run resumed under
-            3 ranks is byte-identical to the reference
+stopped     runs that stop early under ranks: a blow-up under 3 ranks exits
+            3 once, naming a particle, at the serial run's time, with no
+            summary.json; a SIGTERM to rank 0 of a run under 2 ranks exits
+            143 with the resume hint once, and the run resumed under 3 ranks
+            is byte-identical to the reference
 
 The paper's run as issue 12 names it (`--set simulation.duration=0.3`):
 its own preparation (1.0 s: the bed falls from its random placement
@@ -321,9 +320,7 @@ def rank0_of(pids):
 def stopped(work, ref):
     serial = blown_up(os.path.join(work, "blow-up-serial"), 0)
     ranked = blown_up(os.path.join(work, "blow-up-ranks3"), 3)
-    # The guard's report waits for the end of the steps taken without a
-    # command (15 more at most); the printed times have 6 digits.
-    if not serial * (1 - 1e-5) <= ranked <= (serial + 15 * BLOW_UP_DT) * (1 + 1e-5):
+    if ranked != serial:  # the same steps, the same bits
         fail(f"the blow-up under 3 ranks at t = {ranked} s, serially at {serial} s")
     out = os.path.join(work, "sigterm")
     shutil.rmtree(out, ignore_errors=True)
@@ -351,8 +348,8 @@ def stopped(work, ref):
              f"(expected once):\n{stdout}{stderr}")
     run([MPIRUN, "--oversubscribe", "-np", "3", DEMIX, "resume", out, "--quiet", "--threads", "1"])
     same(ref, out, "stopped by SIGTERM under 2 ranks, resumed under 3")
-    print(f"a blow-up under 3 ranks at t = {ranked} s (serially {serial} s); SIGTERM under 2 "
-          "ranks: exit 143, resumed under 3 identical to the serial run")
+    print(f"a blow-up under 3 ranks at t = {ranked} s, as serially; SIGTERM under 2 ranks: exit "
+          "143, resumed under 3 identical to the serial run")
 
 
 def processes_writing(out):

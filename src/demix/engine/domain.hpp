@@ -36,9 +36,6 @@ struct StepClock {
   std::uint64_t steps = 0, steps_since_origin = 0;
   double time_origin = 0.0;
   bool frozen = false;
-  bool operator==(const StepClock&) const = default;
-  /// The clock of the step after this one.
-  StepClock after() const { return {steps + 1, steps_since_origin + 1, time_origin, frozen}; }
 };
 
 /// The ranks, seen from rank 0's whole-system Simulation (the runner's):
@@ -46,11 +43,7 @@ struct StepClock {
 class RemoteRanks {
  public:
   virtual ~RemoteRanks() = default;
-  /// A step from `clock`. `ahead` > 0 promises that many steps more, with
-  /// nothing read, replaced or re-clocked before they are taken: the ranks
-  /// take them without waiting for a word from rank 0 at each (only the
-  /// first step of such a run passes `ahead`; the others pass 0).
-  virtual ForceStats step(const StepClock& clock, std::uint64_t ahead) = 0;
+  virtual ForceStats step(const StepClock& clock) = 0;
   /// The whole system, in the order a serial run holds it.
   virtual void gather(Particles& p, NeighborSearch& nb) = 0;
   virtual void scatter(const Particles& p, const NeighborSearch& nb) = 0;

@@ -56,10 +56,10 @@ void Simulation::start_with(const I& integrator) {
   integrator.start(particles_, ParticleRange{0, particles_.size()});
 }
 
-void Simulation::step(std::uint64_t ahead) {
+void Simulation::step() {
   if (ranks_) {
     if (std::exchange(dirty_, false)) ranks_->scatter(particles(), neighbors());
-    stats_ = ranks_->step(clock(), ahead);
+    stats_ = ranks_->step(clock());
     stale_ = true;
     ++steps_;
     ++steps_since_origin_;

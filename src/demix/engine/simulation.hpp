@@ -46,12 +46,8 @@ class Simulation {
   void set_clock(const StepClock& c);
   StepClock clock() const { return {steps_, steps_since_origin_, time_origin_, frozen_}; }
 
-  /// Advances by one time step. With ranks attached, `ahead` > 0 promises
-  /// that many steps more before the state is read or replaced or the clock
-  /// set (RemoteRanks::step); without, it changes nothing.
-  void step(std::uint64_t ahead = 0);
-  /// Whether ranks step this system (rank 0 of a run under mpirun).
-  bool has_ranks() const { return ranks_ != nullptr; }
+  /// Advances by one time step.
+  void step();
 
   /// Simulated time, s. Bodies move with this clock unless frozen.
   double time() const { return time_origin_ + double(steps_since_origin_) * config_.dt; }

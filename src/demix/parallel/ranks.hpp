@@ -21,7 +21,7 @@ class Ranks final : public RemoteRanks {
   Ranks& operator=(const Ranks&) = delete;
 
   // Rank 0's side of each command.
-  ForceStats step(const StepClock& clock, std::uint64_t ahead) override;
+  ForceStats step(const StepClock& clock) override;
   void gather(Particles& p, NeighborSearch& nb) override;
   void scatter(const Particles& p, const NeighborSearch& nb) override;
 
@@ -36,21 +36,15 @@ class Ranks final : public RemoteRanks {
   struct Command {
     Code code = Code::kQuit;
     StepClock clock;
-    std::uint64_t ahead = 0;  ///< kStep: steps more after this one, without a command
   };
   void broadcast(Command& c);
   /// A step of this rank's share, its compute time counted for the balance.
   void step_share();
   void follow();
-  /// Rank 0: a command other than a step would come in the middle of the
-  /// steps the others take on their own.
-  void require_no_steps_ahead(const char* what) const;
 
   Share share_;
   Simulation local_;
   bool serving_ = true;
-  std::uint64_t ahead_ = 0;  ///< rank 0: steps promised and not taken yet
-  StepClock next_clock_;     ///< rank 0: the clock of the next promised step
 };
 
 }  // namespace demix::parallel

@@ -21,7 +21,7 @@ void BlowUpGuard::check() const {
   for (std::size_t i = 0; i < p.size(); ++i)
     if (!is_finite(p.x[i]) || !is_finite(p.v[i]) || !is_finite(p.w[i]))
       fail(fmt::format("particle {} has a non-finite position or velocity", p.id[i]));
-  const double seen = std::max(seen_, sim_.last_forces().max_relative_overlap);
+  const double seen = sim_.last_forces().max_relative_overlap;
   if (seen > max_overlap_)
     fail(
         fmt::format("a contact overlapped by {:.0f} % of a radius (limit {:g} %, "

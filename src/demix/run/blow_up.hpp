@@ -4,8 +4,6 @@
 // a particle and the likely causes, and where the last good checkpoint is.
 #pragma once
 
-#include <algorithm>
-
 #include "demix/engine/simulation.hpp"
 #include "demix/run/checkpoint.hpp"
 
@@ -17,13 +15,9 @@ class BlowUpGuard {
   BlowUpGuard(const Simulation& sim, double max_overlap, const Checkpointer& checkpoints)
       : sim_(sim), max_overlap_(max_overlap), checkpoints_(checkpoints) {}
 
-  /// Cheap, for every step: the largest overlap the last force pass saw,
-  /// and check() where it is above the limit. With `now` false (the state
-  /// cannot be read yet: ranks are taking steps on their own) check() waits
-  /// for the next call with `now` true, and sees the largest overlap since.
-  void quick_check(bool now = true) {
-    seen_ = std::max(seen_, sim_.last_forces().max_relative_overlap);
-    if (now && seen_ > max_overlap_) check();
+  /// Cheap, for every step: the largest overlap the last force pass saw.
+  void quick_check() const {
+    if (sim_.last_forces().max_relative_overlap > max_overlap_) check();
   }
 
   /// Every particle finite, and the overlap: a serial scan of the particles.
@@ -37,8 +31,6 @@ class BlowUpGuard {
   const Simulation& sim_;
   double max_overlap_;
   const Checkpointer& checkpoints_;
-  double seen_ =
-      0.0;  ///< the largest overlap quick_check() saw (below the limit but since a deferral)
 };
 
 }  // namespace demix

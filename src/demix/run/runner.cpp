@@ -86,10 +86,6 @@ struct WallTime {
 struct Observer {
   Trigger when;
   std::function<void(const StepInfo&)> action;
-  /// It reads or replaces the state (particles, lists). Under ranks such an
-  /// observer is asked only after the steps at which the ranks wait for rank
-  /// 0 (Run::advance); one that does not is asked after every step.
-  bool reads_state = true;
 };
 
 /// One phase of the run. Both phases run the same step loop (Run::advance);
@@ -137,10 +133,6 @@ class Run {
   PhasePlan preparation_plan();
   PhasePlan production_plan();
   void advance(PhasePlan& plan);
-  /// Under ranks: how many steps after step s of the plan the ranks can
-  /// take on their own, up to the next step at which the phase may end or an
-  /// observer that reads the state may fire; 0 without ranks.
-  std::uint64_t steps_ahead(const PhasePlan& plan, std::uint64_t s) const;
   void tune_threads();
   void end_preparation();
   void start_production();
@@ -150,7 +142,6 @@ class Run {
   void write_phase_locked();
   void write_snapshots(std::uint64_t k);
   void save_checkpoint();
-  Observer quick_check_observer();
   Observer checkpoint_observer(std::uint64_t unit);
   Observer progress_observer();
 
@@ -178,8 +169,7 @@ class Run {
   std::vector<std::pair<std::uint64_t, double>> snapshots_;  ///< (step, time), sorted
   std::optional<VtkSeries> vtk_;
   Progress progress_{false, "", 0.0};
-  std::uint64_t first_step_ = 0;  ///< of this session in the phase
-  bool readable_ = true;          ///< the state can be read now: no ranks take steps on their own
+  std::uint64_t first_step_ = 0;     ///< of this session in the phase
   std::optional<Phase> resumed_in_;  ///< the phase a checkpoint resumes, until it runs
   // The thread count: fixed (--threads, OMP_NUM_THREADS) or chosen while the
   // run goes on (thread_tuner.hpp); either way the results are the same bits.
@@ -280,38 +270,21 @@ void Run::advance(PhasePlan& plan) {
   first_step_ = prog_.step;
   const auto notify = [&](const StepInfo& s) {
     for (Observer& o : plan.observers)
-      if ((readable_ || !o.reads_state) && o.when(s)) o.action(s);
+      if (o.when(s)) o.action(s);
   };
   if (fresh) notify({0, false});
-  std::uint64_t ahead = 0;  // steps the ranks take on their own after this one
   for (std::uint64_t k = prog_.step; k < plan.max_steps;) {
-    const std::uint64_t promise = ahead ? 0 : steps_ahead(plan, k + 1);
-    sim_.step(promise);
-    ahead = ahead ? ahead - 1 : promise;
-    readable_ = ahead == 0;
+    sim_.step();
     tune_threads();
     prog_.step = ++k;
     prog_.max_overlap_sample =
         std::max(prog_.max_overlap_sample, sim_.last_forces().max_relative_overlap);
     StepInfo now{k, k == plan.max_steps};
-    if (readable_ && plan.ended && plan.end_test(now) && plan.ended()) now.last = true;
+    if (plan.ended && plan.end_test(now) && plan.ended()) now.last = true;
     notify(now);
     if (now.last) break;
   }
   progress_.finish();
-}
-
-std::uint64_t Run::steps_ahead(const PhasePlan& plan, std::uint64_t s) const {
-  // At most 15: a stop request waits for them, as does the blow-up guard's
-  // report (quick_check), and one command in 16 steps leaves the ranks to
-  // wait for one another only at the ghost refresh (docs/scaling.md).
-  constexpr std::uint64_t kMostAhead = 15;
-  if (!sim_.has_ranks()) return 0;
-  std::uint64_t next = plan.max_steps;
-  if (plan.ended) next = std::min(next, plan.end_test.next(s, plan.max_steps));
-  for (const Observer& o : plan.observers)
-    if (o.reads_state) next = std::min(next, o.when.next(s, plan.max_steps));
-  return std::min(next - s, kMostAhead);
 }
 
 /// After each step: counts it, and lets the tuner change the thread count
@@ -336,7 +309,7 @@ PhasePlan Run::preparation_plan() {
                     sim_.particles().kinetic_energy() / n_ < prep.kinetic_energy;
     return prog_.settled;
   };
-  p.observers.push_back(quick_check_observer());
+  p.observers.push_back({Trigger::always(), [this](const StepInfo&) { guard_.quick_check(); }});
   p.observers.push_back(
       {Trigger::periodic(check_every), [this](const StepInfo&) { guard_.check(); }});
   p.observers.push_back(checkpoint_observer(check_every));
@@ -373,7 +346,7 @@ PhasePlan Run::production_plan() {
   std::vector<std::uint64_t> snapshot_steps;
   for (const auto& s : snapshots_)
     snapshot_steps.push_back(s.first);
-  p.observers.push_back(quick_check_observer());
+  p.observers.push_back({Trigger::always(), [this](const StepInfo&) { guard_.quick_check(); }});
   p.observers.push_back({samples, [this](const StepInfo&) { guard_.check(); }});
   p.observers.push_back({samples, [this](const StepInfo&) { write_sample(); }});
   if (lock_.periodic)
@@ -485,12 +458,6 @@ void Run::save_checkpoint() {
 /// when a SIGINT or SIGTERM asks the run to stop, which it then does. Never
 /// after a phase's last step: a resumed run then always takes a step before
 /// it reads last_forces(), which a checkpoint does not hold.
-/// The blow-up guard's check of the overlap, after every step; its report,
-/// which reads the state, where it can be read.
-Observer Run::quick_check_observer() {
-  return {Trigger::always(), [this](const StepInfo&) { guard_.quick_check(readable_); }, false};
-}
-
 Observer Run::checkpoint_observer(std::uint64_t unit) {
   return {
       (Trigger::start() | Trigger::periodic(checkpoints_.every(unit)) | Trigger::stop_requested()) &
@@ -503,11 +470,9 @@ Observer Run::checkpoint_observer(std::uint64_t unit) {
 
 /// The progress display, a few times a second of wall-clock time.
 Observer Run::progress_observer() {
-  return {Trigger::wall_clock(0.25),
-          [this](const StepInfo& s) {
+  return {Trigger::wall_clock(0.25), [this](const StepInfo& s) {
             progress_.update(sim_.time(), double(s.step - first_step_) * n_);
-          },
-          false};
+          }};
 }
 
 /// Stops the run politely after a signal: the checkpoint is written, the

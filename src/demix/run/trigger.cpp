@@ -103,34 +103,6 @@ bool Trigger::operator()(const StepInfo& s) {
   return false;
 }
 
-std::uint64_t Trigger::next(std::uint64_t step, std::uint64_t last_step) const {
-  switch (kind_) {
-    case Kind::kAlways:
-    case Kind::kNot:
-      return step;
-    case Kind::kNever:
-    case Kind::kStopRequested:
-    case Kind::kWallClock:
-      return kNever;
-    case Kind::kPeriodic:
-      return step % period_ == 0 ? step : (step / period_ + 1) * period_;
-    case Kind::kOn: {
-      const auto it = std::lower_bound(steps_.begin(), steps_.end(), step);
-      return it == steps_.end() ? kNever : *it;
-    }
-    case Kind::kStart:
-      return step == 0 ? 0 : kNever;
-    case Kind::kLast:
-      return step <= last_step ? last_step : kNever;
-    case Kind::kOr:
-      return std::min(parts_[0].next(step, last_step), parts_[1].next(step, last_step));
-    case Kind::kAnd:
-      // Both must fire: not before the later of the two.
-      return std::max(parts_[0].next(step, last_step), parts_[1].next(step, last_step));
-  }
-  return step;
-}
-
 std::uint64_t steps_in(double seconds, double dt) {
   return std::max<std::uint64_t>(1, std::uint64_t(std::llround(seconds / dt)));
 }

@@ -54,14 +54,6 @@ class Trigger {
   /// Whether to fire at this step.
   bool operator()(const StepInfo& s);
 
-  /// The first step from `step` on at which the trigger may fire, in a phase
-  /// whose last step is `last_step` at the latest; kNever if none. Only the
-  /// schedule counts: a stop request or a wall-clock interval is seen when
-  /// the trigger is next asked, so one asked only at the steps that this
-  /// returns sees them late, never wrongly. A negation may fire at any step.
-  std::uint64_t next(std::uint64_t step, std::uint64_t last_step) const;
-  static constexpr std::uint64_t kNever = ~std::uint64_t{0};
-
  private:
   enum class Kind : std::uint8_t {
     kAlways,

@@ -1,6 +1,6 @@
 // The blow-up guard (run/blow_up.hpp): an overlap above simulation.max_overlap
-// stops the run, also where its report had to wait (under ranks, for the
-// steps they take on their own) and the contact has opened since.
+// stops the run with exit code 3 and says by how much; one that opened
+// before the check does not.
 #include "demix/run/blow_up.hpp"
 
 #include <gtest/gtest.h>
@@ -31,30 +31,20 @@ TEST(BlowUpGuard, AnOverlapAboveTheLimitStops) {
   Simulation sim = parting_pair();
   const Derived d;
   const Checkpointer none("", nullptr, d, 0.0);
-  BlowUpGuard guard(sim, kMaxOverlap, none);
+  const BlowUpGuard guard(sim, kMaxOverlap, none);
   ASSERT_NEAR(sim.last_forces().max_relative_overlap, 0.4, 1e-9);
-  EXPECT_THROW(guard.quick_check(), RunError);
-}
-
-TEST(BlowUpGuard, AReportThatWaitedStillStopsAfterTheContactOpened) {
-  Simulation sim = parting_pair();
-  const Derived d;
-  const Checkpointer none("", nullptr, d, 0.0);
-  BlowUpGuard guard(sim, kMaxOverlap, none);
-  EXPECT_NO_THROW(guard.quick_check(false));  // the state cannot be read yet
-  sim.step();
-  ASSERT_EQ(sim.last_forces().max_relative_overlap, 0.0);
-  // The state now is sound: a guard that did not see the overlap passes it.
-  BlowUpGuard unseen(sim, kMaxOverlap, none);
-  EXPECT_NO_THROW(unseen.quick_check());
-  EXPECT_NO_THROW(unseen.check());
   try {
-    guard.quick_check(true);
-    FAIL() << "the overlap seen before the wait did not stop the run";
+    guard.quick_check();
+    FAIL() << "an overlap of 40 % of a radius passed a limit of 30 %";
   } catch (const RunError& e) {
     EXPECT_EQ(e.exit_code(), kExitBlowUp);
     EXPECT_NE(std::string(e.what()).find("overlapped by 40 %"), std::string::npos) << e.what();
   }
+  // One step later the pair has parted: the state is sound again.
+  sim.step();
+  ASSERT_EQ(sim.last_forces().max_relative_overlap, 0.0);
+  EXPECT_NO_THROW(guard.quick_check());
+  EXPECT_NO_THROW(guard.check());
 }
 
 }  // namespace

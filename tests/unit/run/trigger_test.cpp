@@ -44,7 +44,8 @@ TEST(Trigger, StartLastAndCombinations) {
   // A sample schedule: every 4 steps and the last.
   EXPECT_EQ(fired(Trigger::periodic(4) | Trigger::last(), 10), (Steps{0, 4, 8, 10}));
   // A checkpoint schedule: the start and every 4 steps, never the last.
-  EXPECT_EQ(fired((Trigger::start() | Trigger::periodic(4)) & !Trigger::last(), 8), (Steps{0, 4}));
+  EXPECT_EQ(fired((Trigger::start() | Trigger::periodic(4)) & !Trigger::last(), 8),
+            (Steps{0, 4}));
   EXPECT_EQ(fired(Trigger::periodic(2) & Trigger::periodic(3), 12), (Steps{0, 6, 12}));
 }
 
@@ -63,43 +64,6 @@ TEST(Trigger, StopRequestedFollowsTheSignal) {
   EXPECT_EQ(stop_signal(), SIGTERM);
   EXPECT_TRUE(t({2, false}));
   EXPECT_FALSE(t({3, true}));  // never at a phase's last step
-}
-
-// next(): no step before it fires, and each schedule's own steps exactly.
-TEST(Trigger, NextIsTheFirstStepThatMayFire) {
-  constexpr std::uint64_t kLast = 30;
-  const auto schedules = [] {
-    std::vector<Trigger> t;
-    t.push_back(Trigger::periodic(7));
-    t.push_back(Trigger::on({3, 11, 11, 29}));
-    t.push_back(Trigger::start() | Trigger::last());
-    t.push_back((Trigger::start() | Trigger::periodic(5)) & !Trigger::last());
-    t.push_back(Trigger::periodic(4) & Trigger::periodic(6));
-    t.push_back(Trigger::never());
-    return t;
-  };
-  for (std::size_t i = 0; i < schedules().size(); ++i) {
-    const Steps f = fired(schedules()[i], kLast);
-    const Trigger t = schedules()[i];
-    for (std::uint64_t k = 0; k <= kLast; ++k) {
-      const std::uint64_t n = t.next(k, kLast);
-      for (const std::uint64_t s : f)
-        EXPECT_FALSE(s >= k && s < n)
-            << "schedule " << i << ": fires at " << s << ", next(" << k << ") = " << n;
-    }
-  }
-  const Trigger p = Trigger::periodic(7);
-  EXPECT_EQ(p.next(0, kLast), 0u);
-  EXPECT_EQ(p.next(1, kLast), 7u);
-  EXPECT_EQ(p.next(14, kLast), 14u);
-  EXPECT_EQ(Trigger::on({3, 11}).next(4, kLast), 11u);
-  EXPECT_EQ(Trigger::on({3, 11}).next(12, kLast), Trigger::kNever);
-  EXPECT_EQ(Trigger::last().next(5, kLast), kLast);
-  EXPECT_EQ((Trigger::periodic(4) & Trigger::periodic(6)).next(1, kLast), 6u);
-  // What the schedule does not fix is seen when next asked.
-  EXPECT_EQ(Trigger::stop_requested().next(3, kLast), Trigger::kNever);
-  EXPECT_EQ(Trigger::wall_clock(0.25).next(3, kLast), Trigger::kNever);
-  EXPECT_EQ((!Trigger::start()).next(3, kLast), 3u);
 }
 
 TEST(Trigger, StepsInSimulatedTime) {
