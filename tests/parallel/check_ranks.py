@@ -309,6 +309,15 @@ def blown_up(out, ranks):
     return float(said[0])
 
 
+def series_rows(out):
+    """The lines of a running run's timeseries.csv.part so far (0 before it exists)."""
+    try:
+        with open(os.path.join(out, "timeseries.csv.part")) as f:
+            return sum(1 for _ in f)
+    except OSError:
+        return 0
+
+
 def rank0_of(pids):
     for pid in pids:
         with open(f"/proc/{pid}/environ", "rb") as f:
@@ -328,15 +337,8 @@ def stopped(work, ref):
            "--quiet", "--threads", "1"]
     p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                          start_new_session=True)
-    series = os.path.join(out, "timeseries.csv.part")
     deadline = time.time() + 1500
-    while time.time() < deadline and p.poll() is None:
-        try:
-            with open(series) as f:
-                if sum(1 for _ in f) >= 3:
-                    break
-        except OSError:
-            pass
+    while time.time() < deadline and p.poll() is None and series_rows(out) < 3:
         time.sleep(0.02)
     if p.poll() is not None:
         fail(f"the run ended (exit {p.returncode}) before it could be stopped")
@@ -397,20 +399,13 @@ def kill_and_resume(work, ref):
            "--set", "output.checkpoint_interval=0.01", "--out", out, "--quiet", "--threads", "1"]
     p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                          start_new_session=True)
-    series = os.path.join(out, "timeseries.csv.part")
     checkpoint = os.path.join(out, "checkpoint.bin")
     deadline = time.time() + 1500
     # Killed after a checkpoint of the production: one written after the
     # series has its first rows.
-    def rows():
-        try:
-            with open(series) as f:
-                return sum(1 for _ in f)
-        except OSError:
-            return 0
     seen = None
     while time.time() < deadline and p.poll() is None:
-        if seen is None and rows() >= 3:
+        if seen is None and series_rows(out) >= 3:
             seen = os.path.getmtime(checkpoint)
         if seen is not None and os.path.getmtime(checkpoint) != seen:
             break
