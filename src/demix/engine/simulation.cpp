@@ -98,8 +98,8 @@ double Simulation::predict(const I& integrator) {
     for (std::size_t c = 0; c < chunks; ++c) {
       const std::size_t b = c * kChunk, e = std::min(n, b + kChunk);
       integrator.predict(particles_, ParticleRange{b, e});
-      max_d2 = std::max(max_d2, domain_ ? owned_displacement2(b, e)
-                                        : neighbors_.max_displacement2(particles_, b, e));
+      max_d2 = std::max(max_d2, neighbors_.max_displacement2(
+                                    particles_, b, e, domain_ ? domain_->owned().data() : nullptr));
     }
   }
   return std::sqrt(max_d2);
@@ -126,16 +126,6 @@ void Simulation::restore_clock(std::uint64_t steps, double time_origin,
 
 void Simulation::place_bodies() {
   walls_.set_time(time(), frozen_);
-}
-
-double Simulation::owned_displacement2(std::size_t b, std::size_t e) const {
-  const std::vector<Vec3>& ref = neighbors_.reference_positions();
-  if (!neighbors_.built() || ref.size() != particles_.size()) return INFINITY;
-  const std::vector<std::uint8_t>& owned = domain_->owned();
-  double m2 = 0.0;
-  for (std::size_t i = b; i < e; ++i)
-    if (owned[i]) m2 = std::max(m2, norm2(particles_.x[i] - ref[i]));
-  return m2;
 }
 
 void Simulation::rebuild_if_needed(double moved) {

@@ -103,8 +103,6 @@ class Simulation {
   /// Rebuilds the lists if a particle that moved `moved` (m), or a body,
   /// may have left them.
   void rebuild_if_needed(double moved);
-  /// The largest squared displacement of the owned particles of [b, e) (a share).
-  double owned_displacement2(std::size_t b, std::size_t e) const;
   /// With ranks attached: the whole state gathered from them if they stepped.
   void sync() const;
   /// The forces, with the corrector fused into the force pass.

@@ -81,13 +81,29 @@ void NeighborSearch::index_entry_rows() {
       entry_row_[e] = std::uint32_t(i);
 }
 
-double NeighborSearch::max_displacement2(const Particles& p, std::size_t begin,
-                                         std::size_t end) const {
-  if (!built_ || x_ref_.size() != p.size()) return INFINITY;
+namespace {
+
+/// max over i in [begin, end) of |x_i - x0_i|^2, where counted(i).
+template <class Counted>
+double max_moved2(const Vec3* __restrict x, const Vec3* __restrict x0, std::size_t begin,
+                  std::size_t end, Counted counted) {
   double m2 = 0.0;
-  for (std::size_t i = begin; i < end; ++i)
-    m2 = std::max(m2, norm2(p.x[i] - x_ref_[i]));
+  for (std::size_t i = begin; i < end; ++i) {
+    const double d2 = norm2(x[i] - x0[i]);
+    m2 = std::max(m2, counted(i) ? d2 : 0.0);
+  }
   return m2;
+}
+
+}  // namespace
+
+double NeighborSearch::max_displacement2(const Particles& p, std::size_t begin, std::size_t end,
+                                         const std::uint8_t* owned) const {
+  if (!built_ || x_ref_.size() != p.size()) return INFINITY;
+  if (!owned)
+    return max_moved2(p.x.data(), x_ref_.data(), begin, end, [](std::size_t) { return true; });
+  return max_moved2(p.x.data(), x_ref_.data(), begin, end,
+                    [owned](std::size_t i) { return owned[i] != 0; });
 }
 
 double NeighborSearch::max_displacement(const Particles& p) const {

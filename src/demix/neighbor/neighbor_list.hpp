@@ -101,8 +101,10 @@ class NeighborSearch {
 
   /// The largest squared displacement (m^2) of particles [begin, end) since
   /// the last build; infinite before the first build. For a step that fuses
-  /// this check into its own particle loop.
-  double max_displacement2(const Particles& p, std::size_t begin, std::size_t end) const;
+  /// this check into its own particle loop. With `owned` (a rank's share),
+  /// only the particles i with owned[i] count.
+  double max_displacement2(const Particles& p, std::size_t begin, std::size_t end,
+                           const std::uint8_t* owned = nullptr) const;
   /// needs_rebuild() given max_displacement(p) (m), already computed.
   bool needs_rebuild(double max_displacement, const WallSet& wall_set) const;
 

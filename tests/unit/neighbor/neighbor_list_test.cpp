@@ -108,6 +108,22 @@ TEST(NeighborList, StaysValidWhileParticlesMoveLessThanHalfTheSkin) {
   EXPECT_TRUE(nb.needs_rebuild(p, walls));
 }
 
+TEST(NeighborList, DisplacementCountsOnlyTheOwnedParticlesOfAShare) {
+  Particles p = random_particles(300, 5);
+  const WallSet walls = box_with_bar();
+  NeighborSearch nb(0.002);
+  EXPECT_EQ(nb.max_displacement2(p, 0, p.size()), INFINITY);  // before the first build
+  nb.rebuild(p, walls);
+  p.x[10].y += 3e-4;  // a rank's own particle
+  p.x[20].z -= 5e-4;  // a ghost: its owner measures it
+  std::vector<std::uint8_t> owned(p.size(), 1);
+  owned[20] = 0;
+  EXPECT_NEAR(nb.max_displacement2(p, 0, p.size()), 25e-8, 1e-18);
+  EXPECT_NEAR(nb.max_displacement2(p, 0, p.size(), owned.data()), 9e-8, 1e-18);
+  EXPECT_EQ(nb.max_displacement2(p, 11, p.size(), owned.data()), 0.0);  // a block without it
+  EXPECT_NEAR(nb.max_displacement2(p, 0, 11, owned.data()), 9e-8, 1e-18);
+}
+
 TEST(NeighborList, SpringsSurviveRebuildAndReordering) {
   Particles p = random_particles(400, 11);
   const WallSet walls = box_with_bar();
