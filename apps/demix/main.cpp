@@ -47,15 +47,15 @@ std::string fs_self() {
 /// The decomposition `ranks` ranks would use at the run's start.
 void print_decomposition(const Prepared& prepared, const Scenario& sc, int ranks) {
   const Particles& p = prepared.particles;
-  const double reach = 2.0 * prepared.derived.radius_max + sc.neighbor.skin;
-  const auto plan = parallel::plan_decomposition(p.x, reach, ranks);
+  const double reach = prepared.derived.radius_max + sc.neighbor.skin;
+  const auto plan = parallel::plan_decomposition(p.x, p.radius, reach, ranks);
   std::size_t most = 0;
   for (const auto& r : plan)
     most = std::max(most, r.particles);
   const double mean = double(p.size()) / double(ranks);
   fmt::print(
       "decomposition {} ranks, Zoltan RCB on particle counts: max/mean particles {:.4g}; "
-      "ghosts within {:.4g} m\n",
+      "ghosts within r + {:.4g} m\n",
       ranks, mean > 0.0 ? double(most) / mean : 1.0, reach);
   const auto side = [](double v) {
     return std::abs(v) > 1e300 ? std::string(v < 0 ? "-inf" : "inf") : fmt::format("{:.4g}", v);

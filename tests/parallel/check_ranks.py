@@ -191,7 +191,8 @@ def drum(work):
 
 RANK_LINE = re.compile(r"rank (\d+)\s+(\d+) particles\s+(\d+) ghosts\s+x \[(\S+), (\S+)\] "
                        r"y \[(\S+), (\S+)\] z \[(\S+), (\S+)\] m")
-HEAD_LINE = re.compile(r"decomposition (\d+) ranks, .* max/mean particles (\S+); ghosts within (\S+) m")
+HEAD_LINE = re.compile(r"decomposition (\d+) ranks, .* max/mean particles (\S+); "
+                       r"ghosts within r \+ (\S+) m")
 
 
 def printed(v):
@@ -201,12 +202,15 @@ def printed(v):
                else 0.5 * 10.0 ** (math.floor(math.log10(abs(x))) - 3))
 
 
-def count_in(xs, lo, hi, grow):
-    """Points in the box [lo - grow, hi + grow] (per axis)."""
-    return sum(all(lo[k] - grow[k] <= p[k] <= hi[k] + grow[k] for k in range(3)) for p in xs)
+def count_in(xs, lo, hi, grow, rs=None, reach=0.0):
+    """Points in the box [lo - grow, hi + grow] (per axis), grown by the
+    point's own r + reach where its radii rs are given."""
+    return sum(all(lo[k] - g <= p[k] <= hi[k] + g
+                   for k in range(3) for g in [grow[k] + (rs[i] + reach if rs else 0.0)])
+               for i, p in enumerate(xs))
 
 
-def check_plan(xs, text, n):
+def check_plan(xs, rs, text, n):
     head = HEAD_LINE.search(text)
     rows = RANK_LINE.findall(text)
     if not head or int(head.group(1)) != n or len(rows) != n:
@@ -225,11 +229,13 @@ def check_plan(xs, text, n):
         tol = [max(v[0][1], v[1][1]), max(v[2][1], v[3][1]), max(v[4][1], v[5][1])]
         boxes.append((lo, hi, tol))
         # The counts of the placed particles, up to the printed rounding.
+        # A ghost lies within its own radius + the printed reach of the box.
         shrink, grow = [-t for t in tol], tol
-        near_lo = [reach - reach_tol + t for t in shrink]
-        near_hi = [reach + reach_tol + t for t in grow]
+        near_lo = [-reach_tol + t for t in shrink]
+        near_hi = [reach_tol + t for t in grow]
         own = (count_in(xs, lo, hi, shrink), count_in(xs, lo, hi, grow))
-        ghosts = (count_in(xs, lo, hi, near_lo) - own[1], count_in(xs, lo, hi, near_hi) - own[0])
+        ghosts = (count_in(xs, lo, hi, near_lo, rs, reach) - own[1],
+                  count_in(xs, lo, hi, near_hi, rs, reach) - own[0])
         if not (own[0] <= int(r[1]) <= own[1] and ghosts[0] <= int(r[2]) <= ghosts[1]):
             fail(f"validate --ranks {n}, rank {r[0]}: {r[1]} particles, {r[2]} ghosts; in its box "
                  f"{own[0]}..{own[1]} particles, {ghosts[0]}..{ghosts[1]} ghosts")
@@ -247,17 +253,19 @@ def validate(work):
     no_settling = ["--set", "preparation.settle=false"]
     demix_run(placed, 1, sets=no_settling + ["--set", "simulation.duration=0.01"])
     with open(os.path.join(placed, "particles_initial.csv")) as f:
-        xs = [tuple(float(v) for v in row[2:5]) for row in csv.reader(f) if row[0] != "id"]
+        rows = [row for row in csv.reader(f) if row[0] != "id"]
+    xs = [tuple(float(v) for v in row[2:5]) for row in rows]
+    rs = [float(row[1]) for row in rows]
     for n in (1, 2, 3, 4):
         text = run([DEMIX, "validate", SCENARIO, *no_settling, "--ranks", str(n)]).stdout
-        check_plan(xs, text, n)
+        check_plan(xs, rs, text, n)
     # Under mpirun the report is printed once, by rank 0, with the
     # decomposition of the ranks it runs on.
     text = run([MPIRUN, "--oversubscribe", "-np", "2", DEMIX, "validate", SCENARIO,
                 *no_settling]).stdout
     if len(HEAD_LINE.findall(text)) != 1:
         fail(f"mpirun -np 2 demix validate: not one report:\n{text}")
-    check_plan(xs, text, 2)
+    check_plan(xs, rs, text, 2)
     r = subprocess.run([DEMIX, "validate", SCENARIO, "--ranks", "0"], capture_output=True, text=True)
     if r.returncode != 2:
         fail(f"validate --ranks 0 exited {r.returncode}, not 2")

@@ -25,16 +25,18 @@ void start_alone() {
   g_alone = true;
 }
 
-std::vector<PlannedRank> plan_decomposition(const std::vector<Vec3>& x, double reach, int ranks) {
+std::vector<PlannedRank> plan_decomposition(const std::vector<Vec3>& x,
+                                            const std::vector<double>& radius, double reach,
+                                            int ranks) {
   start_alone();
   Decomposition dec(MPI_COMM_SELF, ranks);
   dec.balance(x);
   std::vector<PlannedRank> plan(static_cast<std::size_t>(ranks));
   std::vector<int> near;
-  for (const Vec3& p : x) {
-    const int o = dec.owner(p);
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const int o = dec.owner(x[i]);
     ++plan[std::size_t(o)].particles;
-    dec.near(p, reach, near);
+    dec.near(x[i], radius[i] + reach, near);
     for (int r : near)
       if (r != o) ++plan[std::size_t(r)].ghosts;
   }

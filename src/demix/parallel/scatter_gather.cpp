@@ -93,7 +93,7 @@ void Share::scatter(const Particles* whole_in, const NeighborSearch* whole_nb, P
     std::vector<std::vector<std::uint32_t>> members(static_cast<std::size_t>(size_));
     for (std::uint32_t g = 0; g < whole->size(); ++g) {
       owner[g] = dec_.owner(x[g]);
-      dec_.near(x[g], cutoff(), near);
+      dec_.near(x[g], reach(whole->radius[g]), near);
       if (std::find(near.begin(), near.end(), owner[g]) == near.end()) near.push_back(owner[g]);
       for (int r : near)
         members[std::size_t(r)].push_back(g);

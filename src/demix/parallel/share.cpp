@@ -237,7 +237,7 @@ void Share::rebuild(Particles& p, NeighborSearch& nb, const WallSet& walls) {
     }
     free_memory(b);
   }
-  // Ghosts: copies of the owned particles to every rank within the cutoff.
+  // Ghosts: copies of the owned particles to every rank within their reach.
   const std::size_t n_owned = local.size();
   std::vector<std::vector<std::uint32_t>> copies(static_cast<std::size_t>(size_));
   std::vector<int> near;
@@ -247,7 +247,7 @@ void Share::rebuild(Particles& p, NeighborSearch& nb, const WallSet& walls) {
     box[0] = std::max(box[0], -x.x), box[1] = std::max(box[1], -x.y);
     box[2] = std::max(box[2], -x.z), box[3] = std::max(box[3], x.x);
     box[4] = std::max(box[4], x.y), box[5] = std::max(box[5], x.z);
-    dec_.near(x, cutoff(), near);
+    dec_.near(x, reach(local.radius[i]), near);
     for (int r : near)
       if (r != me_) copies[std::size_t(r)].push_back(i);
   }
@@ -305,7 +305,7 @@ void Share::plan_links(const Particles& p, const NeighborSearch& nb) {
       recv[std::size_t(dec_.owner(x[i]))].push_back(i);
       continue;
     }
-    dec_.near(x[i], cutoff(), near);
+    dec_.near(x[i], reach(p.radius[i]), near);
     for (int r : near)
       if (r != me_) send[std::size_t(r)].push_back(i);
   }

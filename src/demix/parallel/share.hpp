@@ -1,6 +1,7 @@
 // One rank's share of the particles, and how it changes: the particles the
 // rank owns (those in its subdomain at the last list rebuild) and copies
-// (ghosts) of the others' within the cutoff 2 r_max + skin of it.
+// (ghosts) of the others' that one of them can list: those within
+// r + r_max + skin of it, r a ghost's own radius.
 //
 // Determinism: a rank lists and evaluates every pair that touches one of its
 // particles exactly as a serial run does. Its particles are sorted by the
@@ -77,7 +78,9 @@ class Share final : public RankDomain {
     std::vector<std::uint32_t> send, recv;  ///< local indices
     std::vector<double> out, in;            ///< buffers
   };
-  double cutoff() const { return 2.0 * r_max_ + skin_; }
+  /// How near a rank's subdomain a particle of radius r is one of its
+  /// ghosts (m): an owned particle i lists it within r_i + r + skin.
+  double reach(double r) const { return r + r_max_ + skin_; }
   /// The links of the share's ghosts, from the reference positions.
   void plan_links(const Particles& p, const NeighborSearch& nb);
   /// The imbalance of the interval that ends; new cuts if above the threshold.
