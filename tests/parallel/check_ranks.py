@@ -76,7 +76,8 @@ DRUM_SETS = ["--set", "particles.count=200", "--set", "preparation.min_time=0.05
              "--set", "output.sample_interval=0.02", "--set", "output.vtk_interval=0.1"]
 # summary.json's keys that depend on how the run was run, not on its results.
 RUN_KEYS = {"wall_seconds", "production_wall_seconds", "particle_steps_per_second", "threads",
-            "thread_choice", "ranks", "threads_per_rank", "load_imbalance", "output"}
+            "thread_choice", "ranks", "threads_per_rank", "load_imbalance", "rank_times",
+            "output"}
 
 
 def fail(msg):
@@ -145,6 +146,8 @@ def main():
         two = os.path.join(work, "serial-2-threads")
         demix_run(two, 2)
         same(ref, two, "serial, 2 threads")
+        if "rank_times" in summary(ref):
+            fail("a serial run's summary.json has rank_times")
         print("serial reference written; 2 threads identical")
         return
     if mode == "resume":
@@ -169,11 +172,25 @@ def main():
     if s.get("ranks") != ranks or s.get("threads_per_rank") != threads:
         fail(f"summary.json reports ranks {s.get('ranks')}, threads_per_rank "
              f"{s.get('threads_per_rank')}; expected {ranks}, {threads}")
+    check_rank_times(s, ranks)
     if by_particles and s["load_imbalance"]["rebalances"] < 1:
         fail(f"no new cuts in the run: the particles did not cross the ranks' boundaries enough "
              f"({s['load_imbalance']})")
     print(f"{ranks} ranks x {threads} threads: identical to the serial run "
           f"({s['neighbor_rebuilds']} rebuilds, {s['load_imbalance']['rebalances']} new cuts)")
+
+
+def check_rank_times(s, ranks):
+    """summary.json's rank_times: each rank's compute, waits and time between
+    steps, which cannot add up to more than the run's wall time."""
+    t = s.get("rank_times")
+    if not t or any(len(t[k]) != ranks for k in ("compute_s", "waiting_s", "between_steps_s")):
+        fail(f"rank_times of {ranks} ranks: {t}")
+    for r in range(ranks):
+        parts = [t["compute_s"][r], t["waiting_s"][r], t["between_steps_s"][r]]
+        if parts[0] <= 0.0 or min(parts) < 0.0 or sum(parts) > s["wall_seconds"]:
+            fail(f"rank {r}'s times {parts} (s): compute not positive, a negative part, or more "
+                 f"than the run's wall time {s['wall_seconds']} s")
 
 
 def drum(work):

@@ -176,6 +176,17 @@ void Share::gather(Particles& p, const NeighborSearch& nb, Particles* whole,
   }
   std::uint64_t totals[4] = {0, 0, 0, 0};
   MPI_Reduce(counts, totals, 4, MPI_UINT64_T, MPI_SUM, 0, comm_);
+  const double times[3] = {compute_total_, waited_total_, between_total_};
+  std::vector<double> every(whole ? 3 * std::size_t(size_) : 0);
+  MPI_Gather(times, 3, MPI_DOUBLE, every.data(), 3, MPI_DOUBLE, 0, comm_);
+  if (whole) {
+    times_ = {};
+    for (std::size_t r = 0; r < std::size_t(size_); ++r) {
+      times_.compute_s.push_back(every[3 * r]);
+      times_.waiting_s.push_back(every[3 * r + 1]);
+      times_.between_steps_s.push_back(every[3 * r + 2]);
+    }
+  }
   const auto for_each_piece = [&](const auto& hand_on) {
     Bytes piece;
     piece.reserve(kGatherPiece + (kGatherPiece >> 4));

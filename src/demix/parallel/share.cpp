@@ -124,12 +124,17 @@ decltype(auto) Share::waiting(F&& f) {
 
 void Share::begin_step() {
   step_start_ = MPI_Wtime();
+  if (last_step_end_ >= 0.0) between_total_ += step_start_ - last_step_end_;
   waited_ = 0.0;
 }
 
 void Share::end_step() {
-  busy_ += MPI_Wtime() - step_start_ - waited_;
+  last_step_end_ = MPI_Wtime();
+  const double busy = last_step_end_ - step_start_ - waited_;
+  busy_ += busy;
   ++busy_steps_;
+  compute_total_ += busy;
+  waited_total_ += waited_;
 }
 
 ForceStats Share::sum_over_ranks(const ForceStats& mine) {

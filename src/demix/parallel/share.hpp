@@ -39,6 +39,15 @@ struct Imbalance {
   double mean() const { return samples ? sum / double(samples) : 0.0; }
 };
 
+/// Where each rank's time went over this session's steps, up to the last
+/// gather (s; rank r's at [r]): computing in its steps; waiting in them for
+/// the other ranks (the ghosts, the reductions, a rebuild's exchanges); and
+/// between two steps (rank 0: the runner's work, its outputs among it; the
+/// others: waiting for rank 0's next command, and their part of a gather).
+struct RankTimes {
+  std::vector<double> compute_s, waiting_s, between_steps_s;
+};
+
 class Share final : public RankDomain {
  public:
   Share(MPI_Comm comm, double skin, bool gear, Rebalance rebalance);
@@ -65,6 +74,8 @@ class Share final : public RankDomain {
   void end_step();
 
   const Imbalance& imbalance() const { return imbalance_; }
+  /// Every rank's, as of the last gather (on rank 0; empty before it).
+  const RankTimes& times() const { return times_; }
   void set_imbalance(const Imbalance& i) { imbalance_ = i; }
   std::size_t owned_count() const;
   int rank() const { return me_; }
@@ -97,6 +108,10 @@ class Share final : public RankDomain {
   // This rank's compute time (s): since the last balance check, over how
   // many steps, and the step now; its estimate per owned particle and step.
   double busy_ = 0.0, step_start_ = 0.0, waited_ = 0.0;
+  // This rank's totals over the session, and when its last step ended.
+  double compute_total_ = 0.0, waited_total_ = 0.0, between_total_ = 0.0;
+  double last_step_end_ = -1.0;
+  RankTimes times_;
   std::uint64_t busy_steps_ = 0;
   double cost_ = 0.0;
   Decomposition dec_;

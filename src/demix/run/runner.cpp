@@ -404,7 +404,8 @@ Json Run::finish() {
                     tuner_ ? tuner_->rates() : std::vector<double>{}},
                    wall_.seconds(),
                    ranks_ ? ranks_->share().ranks() : 1,
-                   ranks_ ? &ranks_->share().imbalance() : nullptr});
+                   ranks_ ? &ranks_->share().imbalance() : nullptr,
+                   ranks_ ? &ranks_->share().times() : nullptr});
   write_file_atomically(path("summary.json"), summary.dump());
   checkpoints_.remove();  // the run is complete: nothing left to resume
   return summary;

@@ -75,7 +75,8 @@ void add_final_state(Json& s, const RunRecord& r) {
 }
 
 /// The load imbalance: max/mean particles per rank, its least, mean and
-/// largest over the list rebuilds (1 for a serial run).
+/// largest over the list rebuilds (1 for a serial run); under mpirun, where
+/// each rank's time went.
 void add_decomposition(Json& s, const RunRecord& r) {
   Json b = Json::object();
   const parallel::Imbalance* i = r.imbalance;
@@ -86,6 +87,16 @@ void add_decomposition(Json& s, const RunRecord& r) {
   b["samples"] = std::uint64_t(seen ? i->samples : 0);
   b["rebalances"] = std::uint64_t(i ? i->rebalances : 0);
   s["load_imbalance"] = b;
+  if (const parallel::RankTimes* t = r.rank_times; t && !t->compute_s.empty()) {
+    const auto list = [](const std::vector<double>& v) {
+      return Json(Json::Array(v.begin(), v.end()));
+    };
+    Json times = Json::object();
+    times["compute_s"] = list(t->compute_s);
+    times["waiting_s"] = list(t->waiting_s);
+    times["between_steps_s"] = list(t->between_steps_s);
+    s["rank_times"] = times;
+  }
 }
 
 void add_timing(Json& s, const RunRecord& r) {

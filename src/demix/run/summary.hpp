@@ -41,6 +41,7 @@ struct RunRecord {
   /// session's list rebuilds (null: a serial run, one rank holding all).
   int ranks = 1;
   const parallel::Imbalance* imbalance = nullptr;
+  const parallel::RankTimes* rank_times = nullptr;  ///< under mpirun
 };
 
 Json run_summary(const RunRecord& r);
