@@ -23,6 +23,7 @@
 #include "demix/core/error.hpp"
 #include "demix/io/atomic_file.hpp"
 #include "demix/parallel/comm.hpp"
+#include "demix/parallel/decomposition.hpp"
 #include "demix/run/paper_study.hpp"
 #include "demix/run/runner.hpp"
 #include "demix/run/sweep.hpp"
@@ -47,8 +48,8 @@ std::string fs_self() {
 /// The decomposition `ranks` ranks would use at the run's start.
 void print_decomposition(const Prepared& prepared, const Scenario& sc, int ranks) {
   const Particles& p = prepared.particles;
-  const double reach = prepared.derived.radius_max + sc.neighbor.skin;
-  const auto plan = parallel::plan_decomposition(p.x, p.radius, reach, ranks);
+  const double r_max = prepared.derived.radius_max, skin = sc.neighbor.skin;
+  const auto plan = parallel::plan_decomposition(p.x, p.radius, r_max, skin, ranks);
   std::size_t most = 0;
   for (const auto& r : plan)
     most = std::max(most, r.particles);
@@ -56,7 +57,7 @@ void print_decomposition(const Prepared& prepared, const Scenario& sc, int ranks
   fmt::print(
       "decomposition {} ranks, Zoltan RCB on particle counts: max/mean particles {:.4g}; "
       "ghosts within r + {:.4g} m\n",
-      ranks, mean > 0.0 ? double(most) / mean : 1.0, reach);
+      ranks, mean > 0.0 ? double(most) / mean : 1.0, parallel::ghost_reach(0.0, r_max, skin));
   const auto side = [](double v) {
     return std::abs(v) > 1e300 ? std::string(v < 0 ? "-inf" : "inf") : fmt::format("{:.4g}", v);
   };

@@ -222,9 +222,11 @@ def printed(v):
 def count_in(xs, lo, hi, grow, rs=None, reach=0.0):
     """Points in the box [lo - grow, hi + grow] (per axis), grown by the
     point's own r + reach where its radii rs are given."""
-    return sum(all(lo[k] - g <= p[k] <= hi[k] + g
-                   for k in range(3) for g in [grow[k] + (rs[i] + reach if rs else 0.0)])
-               for i, p in enumerate(xs))
+    n = 0
+    for i, p in enumerate(xs):
+        extra = rs[i] + reach if rs else 0.0
+        n += all(lo[k] - grow[k] - extra <= p[k] <= hi[k] + grow[k] + extra for k in range(3))
+    return n
 
 
 def check_plan(xs, rs, text, n):

@@ -26,8 +26,8 @@ void start_alone() {
 }
 
 std::vector<PlannedRank> plan_decomposition(const std::vector<Vec3>& x,
-                                            const std::vector<double>& radius, double reach,
-                                            int ranks) {
+                                            const std::vector<double>& radius, double r_max,
+                                            double skin, int ranks) {
   start_alone();
   Decomposition dec(MPI_COMM_SELF, ranks);
   dec.balance(x);
@@ -36,7 +36,7 @@ std::vector<PlannedRank> plan_decomposition(const std::vector<Vec3>& x,
   for (std::size_t i = 0; i < x.size(); ++i) {
     const int o = dec.owner(x[i]);
     ++plan[std::size_t(o)].particles;
-    dec.near(x[i], radius[i] + reach, near);
+    dec.near(x[i], ghost_reach(radius[i], r_max, skin), near);
     for (int r : near)
       if (r != o) ++plan[std::size_t(r)].ghosts;
   }

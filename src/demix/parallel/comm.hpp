@@ -118,15 +118,14 @@ void send_bytes(const Bytes& b, int to, MPI_Comm comm, std::size_t piece_bytes =
 Bytes recv_bytes(int from, MPI_Comm comm, std::size_t piece_bytes = kMaxPieceBytes);
 /// The decomposition N ranks would use for these particles (Zoltan RCB on
 /// their positions, as a run's start): per rank its particles, ghosts
-/// (within r + reach of its subdomain, r a particle's radius; a run's
-/// reach is r_max + skin) and box; max/mean particles.
+/// (within ghost_reach of its subdomain) and box; max/mean particles.
 struct PlannedRank {
   std::size_t particles = 0, ghosts = 0;
   Vec3 lo, hi;
 };
 std::vector<PlannedRank> plan_decomposition(const std::vector<Vec3>& x,
-                                            const std::vector<double>& radius, double reach,
-                                            int ranks);
+                                            const std::vector<double>& radius, double r_max,
+                                            double skin, int ranks);
 
 /// Rank 0 hands `bytes` to every rank of MPI_COMM_WORLD, or (nullopt) word
 /// that it has nothing for them (it failed, and says why); on every rank,

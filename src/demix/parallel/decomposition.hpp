@@ -15,6 +15,12 @@ struct Zoltan_Struct;
 
 namespace demix::parallel {
 
+/// How near a subdomain a particle of radius r is one of its rank's ghosts
+/// (m): an owned particle i lists it within r_i + r + skin, r_i <= r_max.
+inline double ghost_reach(double r, double r_max, double skin) {
+  return r + r_max + skin;
+}
+
 class Decomposition {
  public:
   /// `parts` subdomains over the processes of comm (all call balance()).

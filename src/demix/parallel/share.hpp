@@ -89,9 +89,7 @@ class Share final : public RankDomain {
     std::vector<std::uint32_t> send, recv;  ///< local indices
     std::vector<double> out, in;            ///< buffers
   };
-  /// How near a rank's subdomain a particle of radius r is one of its
-  /// ghosts (m): an owned particle i lists it within r_i + r + skin.
-  double reach(double r) const { return r + r_max_ + skin_; }
+  double reach(double r) const { return ghost_reach(r, r_max_, skin_); }
   /// The links of the share's ghosts, from the reference positions.
   void plan_links(const Particles& p, const NeighborSearch& nb);
   /// The imbalance of the interval that ends; new cuts if above the threshold.
