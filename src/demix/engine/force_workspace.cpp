@@ -44,6 +44,7 @@ std::size_t ForceWorkspace::memory_bytes() const {
 }
 
 void ForceWorkspace::release() {
+  records_current = false;
   free_memory(blocks_);
   reaction = {};
   free_memory(slot);

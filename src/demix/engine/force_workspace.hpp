@@ -228,6 +228,8 @@ class ForceWorkspace {
     std::vector<std::uint32_t> wall_i, wall_entry;
     ColumnTable<WallColumns> wall;
     MeshRowScratch mesh;
+    /// The deepest relative overlap of the thread's blocks in this pass.
+    double max_relative_overlap = 0.0;
     void reserve_pairs(std::size_t n);
     void reserve_walls(std::size_t n);
   };
@@ -250,6 +252,12 @@ class ForceWorkspace {
 
   /// Room for n particles' records, 64-byte aligned.
   ParticleRecords records(std::size_t n);
+  /// The records hold the particles as they are now: the step's predictor
+  /// filled them (Simulation::predict, or the pass before, Lookahead), and
+  /// the force pass reads them without filling them again. The force pass
+  /// clears it (its corrector moves the particles) unless it filled them for
+  /// the next step; release() clears it.
+  bool records_current = false;
   /// The records' bytes per particle in this build (0 where the force pass
   /// does not use them: builds without AVX-512).
   static std::size_t record_bytes_per_particle();

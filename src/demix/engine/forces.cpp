@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <type_traits>
+#include <utility>
 
 #include "demix/engine/detail/force_kernels.hpp"
 #include "demix/engine/flush_denormals.hpp"
@@ -459,14 +460,30 @@ void gather_reactions(Particles& p, const PairList& pl, const ReactionColumns& r
   }
 }
 
+/// The records the force pass reads for Law: none without the AVX-512
+/// listing, no motion records where no kernel of the law reads them.
+template <class Law>
+ParticleRecords records_for(ForceWorkspace& ws, std::uint32_t n) {
+  ParticleRecords records = DEMIX_AVX512_LISTING ? ws.records(n) : ParticleRecords{};
+  if (!kHasOwnPairKernel<Law>) records.motion = nullptr;
+  return records;
+}
+
+template <class C>
+concept Predicts = requires(const C& c, Particles& p, ParticleRange r) {
+  c.predict(p, r);
+};
+
 template <class Law, class C>
 ForceStats compute(const Law& law, Particles& p, NeighborSearch& nb, const WallSet& walls,
-                   const Vec3& gravity, double dt, ForceWorkspace& ws, const C& corrector) {
+                   const Vec3& gravity, double dt, ForceWorkspace& ws, const C& corrector,
+                   Lookahead* next) {
   const std::uint32_t n = static_cast<std::uint32_t>(p.size());
   const std::uint32_t blocks = (n + kRowsPerBlock - 1) / kRowsPerBlock;
   const std::uint32_t entries = nb.pairs.row_start[n];
   std::uint64_t pair_contacts = 0, wall_contacts = 0;
-  double max_rel = 0.0;
+  double max_rel = 0.0, next_d2 = 0.0;
+  bool predicted = false;  // written by thread 0
   ws.ensure_threads(omp_get_max_threads());
   ws.reserve_entries(entries);
   const ReactionColumns& reactions = ws.reaction.columns();
@@ -474,21 +491,25 @@ ForceStats compute(const Law& law, Particles& p, NeighborSearch& nb, const WallS
   reactions.torque.store(entries, Vec3{});
   std::uint32_t* slot = ws.slot.data();
 
-  ParticleRecords records = DEMIX_AVX512_LISTING ? ws.records(n) : ParticleRecords{};
-  if (!kHasOwnPairKernel<Law>) records.motion = nullptr;  // no kernel reads them
+  const ParticleRecords records = records_for<Law>(ws, n);
+  const bool fill = !std::exchange(ws.records_current, false);
 
-#pragma omp parallel reduction(+ : pair_contacts, wall_contacts) reduction(max : max_rel)
+#pragma omp parallel reduction(+ : pair_contacts, wall_contacts) reduction(max : max_rel, next_d2)
   {
     const FlushDenormals ftz;
     Block& b = ws.block(omp_get_thread_num());
 #if DEMIX_AVX512_LISTING
     // The records the listing and the kernel load, complete before any
-    // block reads its partners'.
+    // block reads its partners': filled here unless the step's predictor
+    // filled them (the same for every thread).
+    if (fill) {
 #pragma omp for schedule(static)
-    for (std::uint32_t blk = 0; blk < blocks; ++blk)
-      detail::fill_records(p, records, blk * kRowsPerBlock, std::min(n, (blk + 1) * kRowsPerBlock));
+      for (std::uint32_t blk = 0; blk < blocks; ++blk)
+        detail::fill_records(p, records, blk * kRowsPerBlock,
+                             std::min(n, (blk + 1) * kRowsPerBlock));
+    }
 #endif
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
     for (std::uint32_t blk = 0; blk < blocks; ++blk) {
       const std::uint32_t i0 = blk * kRowsPerBlock, i1 = std::min(n, i0 + kRowsPerBlock);
       const BlockStats st =
@@ -497,16 +518,40 @@ ForceStats compute(const Law& law, Particles& p, NeighborSearch& nb, const WallS
       wall_contacts += st.walls;
       max_rel = std::max(max_rel, st.max_rel);
     }
+    // Every thread decides alike, from every thread's deepest overlap, whether
+    // to predict the next step (a NaN does not pass).
+    b.max_relative_overlap = max_rel;
+#pragma omp barrier
+    bool predict = false;
+    if constexpr (Predicts<C>) {
+      predict = next != nullptr;
+      for (int t = 0; t < omp_get_num_threads(); ++t)
+        predict = predict && ws.block(t).max_relative_overlap <= next->overlap_limit;
+    }
+    if (omp_get_thread_num() == 0) {
+      predicted = predict;
+    }
     // Each block's forces are final once the reactions are in: corrected
-    // at once, while in cache. No barrier of its own: the region's end is
-    // the step's last synchronisation.
+    // at once, while in cache (and predicted for the next step). No barrier
+    // of its own: the region's end is the step's last synchronisation.
 #pragma omp for schedule(static) nowait
     for (std::uint32_t blk = 0; blk < blocks; ++blk) {
       const std::uint32_t j0 = blk * kRowsPerBlock, j1 = std::min(n, j0 + kRowsPerBlock);
       gather_reactions(p, nb.pairs, reactions, slot, gravity, j0, j1);
       corrector.correct(p, ParticleRange{j0, j1});
+      if constexpr (Predicts<C>)
+        if (predict) {
+          corrector.predict(p, ParticleRange{j0, j1});
+          next_d2 = std::max(next_d2, nb.max_displacement2(p, j0, j1));
+          if (records.place) detail::fill_records(p, records, j0, j1);
+        }
     }
   }
+  if (next) {
+    next->predicted = predicted;
+    next->moved = std::sqrt(next_d2);
+  }
+  ws.records_current = predicted && records.place;
   ForceStats stats;
   stats.pair_contacts = pair_contacts;
   stats.wall_contacts = wall_contacts;
@@ -540,12 +585,23 @@ void detail::run_wall_kernel(const contact::ContactLaw& law, const Particles& p,
   std::visit([&](const auto& l) { evaluate_walls(l, p, nw, dt, b); }, law);
 }
 
+ParticleRecords force_records(const contact::ContactLaw& law, ForceWorkspace& workspace,
+                              std::size_t n) {
+  return std::visit(
+      [&](const auto& l) {
+        return records_for<std::decay_t<decltype(l)>>(workspace, std::uint32_t(n));
+      },
+      law);
+}
+
 template <Corrector C>
 ForceStats compute_forces(const contact::ContactLaw& law, Particles& p, NeighborSearch& nb,
                           const WallSet& walls, const Vec3& gravity, double dt,
-                          ForceWorkspace& workspace, const C& corrector) {
+                          ForceWorkspace& workspace, const C& corrector, Lookahead* next) {
   return std::visit(
-      [&](const auto& l) { return compute(l, p, nb, walls, gravity, dt, workspace, corrector); },
+      [&](const auto& l) {
+        return compute(l, p, nb, walls, gravity, dt, workspace, corrector, next);
+      },
       law);
 }
 
@@ -553,13 +609,13 @@ ForceStats compute_forces(const contact::ContactLaw& law, Particles& p, Neighbor
 // the Integrator variant (a new integrator adds its line).
 template ForceStats compute_forces(const contact::ContactLaw&, Particles&, NeighborSearch&,
                                    const WallSet&, const Vec3&, double, ForceWorkspace&,
-                                   const NoCorrection&);
+                                   const NoCorrection&, Lookahead*);
 template ForceStats compute_forces(const contact::ContactLaw&, Particles&, NeighborSearch&,
                                    const WallSet&, const Vec3&, double, ForceWorkspace&,
-                                   const Gear6&);
+                                   const Gear6&, Lookahead*);
 template ForceStats compute_forces(const contact::ContactLaw&, Particles&, NeighborSearch&,
                                    const WallSet&, const Vec3&, double, ForceWorkspace&,
-                                   const Verlet&);
+                                   const Verlet&, Lookahead*);
 
 ForceStats compute_forces(const contact::ContactLaw& law, Particles& p, NeighborSearch& nb,
                           const WallSet& walls, const Vec3& gravity, double dt) {

@@ -165,6 +165,20 @@ concept Corrector = requires(const C& c, Particles& p, ParticleRange r) {
   c.correct(p, r);
 };
 
+/// The next step's predictor, run by the force pass on each block right
+/// after its corrector, while the block's particles are in cache: a step
+/// then reads and writes the particles' state once instead of twice
+/// (Simulation::advance). The pass does not predict when its deepest
+/// relative overlap exceeds overlap_limit (the caller looks at that state),
+/// nor without a predictor (NoCorrection). Where it does, it also measures
+/// the next step's list check and fills the next pass's particle records.
+struct Lookahead {
+  double overlap_limit = 0.0;  ///< in
+  bool predicted = false;      ///< out: the particles are at the next step's prediction
+  double moved = 0.0;  ///< out, if predicted: the largest distance a particle has moved since the
+                       ///< last list build, m
+};
+
 /// Forces only.
 struct NoCorrection {
   void correct(Particles&, ParticleRange) const {}
@@ -187,12 +201,23 @@ struct NoCorrection {
 /// first the block's touching pairs are listed, then the law runs over them,
 /// then each row sums its own results in order.
 /// corrector.correct(p, block) runs once for each block of particles whose
-/// forces are final. Instantiated (forces.cpp) for NoCorrection and for
-/// each integrator of the Integrator variant.
+/// forces are final, followed by corrector.predict(p, block) if `next` is
+/// given (Lookahead; not under a rank share). Instantiated (forces.cpp) for
+/// NoCorrection and for each integrator of the Integrator variant.
 template <Corrector C = NoCorrection>
 ForceStats compute_forces(const contact::ContactLaw& law, Particles& p, NeighborSearch& nb,
                           const WallSet& walls, const Vec3& gravity, double dt,
-                          ForceWorkspace& workspace, const C& corrector = {});
+                          ForceWorkspace& workspace, const C& corrector = {},
+                          Lookahead* next = nullptr);
+
+/// The particle records that compute_forces() reads for `law` (x and radius;
+/// v, w and mass where the law's own kernel reads them), room for n
+/// particles in `workspace`; both null where the build has no AVX-512
+/// listing. A caller that fills them (detail::fill_records) with the
+/// particles as they will be at the force pass sets
+/// workspace.records_current, and the pass does not fill them again.
+ParticleRecords force_records(const contact::ContactLaw& law, ForceWorkspace& workspace,
+                              std::size_t n);
 
 /// The same with a temporary workspace (tests, tools).
 ForceStats compute_forces(const contact::ContactLaw& law, Particles& p, NeighborSearch& nb,

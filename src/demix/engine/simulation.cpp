@@ -1,9 +1,11 @@
 #include "demix/engine/simulation.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <utility>
 
+#include "demix/engine/detail/force_kernels.hpp"
 #include "demix/engine/flush_denormals.hpp"
 
 namespace demix {
@@ -56,27 +58,47 @@ void Simulation::start_with(const I& integrator) {
   integrator.start(particles_, ParticleRange{0, particles_.size()});
 }
 
-void Simulation::step() {
-  if (ranks_) {
-    if (std::exchange(dirty_, false)) ranks_->scatter(particles(), neighbors());
-    stats_ = ranks_->step(clock());
-    stale_ = true;
-    ++steps_;
-    ++steps_since_origin_;
-    place_bodies();
-    return;
-  }
-  std::visit([this](const auto& integrator) { step_with(integrator); }, integrator_);
+Simulation::Advanced Simulation::advance(std::uint64_t steps, double overlap_limit) {
+  Advanced done;
+  do {
+    // The last step of the call leaves the state corrected for its reader;
+    // the ranks and a rank's share step one step at a time.
+    Lookahead next{overlap_limit};
+    const bool ahead = done.steps + 1 < steps && !ranks_ && !domain_ && particles_.size() > 0;
+    if (ranks_)
+      step_ranks();
+    else
+      std::visit([&](const auto& integrator) { step_with(integrator, ahead ? &next : nullptr); },
+                 integrator_);
+    ++done.steps;
+    done.max_relative_overlap = std::max(done.max_relative_overlap, stats_.max_relative_overlap);
+  } while (done.steps < steps && !(stats_.max_relative_overlap > overlap_limit));
+  // A step predicts the next only if its overlaps pass the limit and it is
+  // not the call's last: the state is corrected here.
+  assert(!predicted_moved_);
+  return done;
+}
+
+void Simulation::step_ranks() {
+  if (std::exchange(dirty_, false)) ranks_->scatter(particles(), neighbors());
+  stats_ = ranks_->step(clock());
+  stale_ = true;
+  ++steps_;
+  ++steps_since_origin_;
+  place_bodies();
 }
 
 template <class I>
-void Simulation::step_with(const I& integrator) {
-  const double moved = predict(integrator);
+void Simulation::step_with(const I& integrator, Lookahead* next) {
+  // The step before predicted this one if it could (advance()).
+  const double moved =
+      predicted_moved_ ? *std::exchange(predicted_moved_, std::nullopt) : predict(integrator);
   ++steps_;
   ++steps_since_origin_;
   place_bodies();
   rebuild_if_needed(domain_ ? domain_->refresh_ghosts(particles_, moved) : moved);
-  forces_and_correct(integrator);
+  forces_and_correct(integrator, next);
+  if (next && next->predicted) predicted_moved_ = next->moved;
 }
 
 template <class I>
@@ -89,6 +111,12 @@ double Simulation::predict(const I& integrator) {
   // The displacement since the last list build is measured in the same
   // pass, while the positions are in cache.
   double max_d2 = n || (domain_ && neighbors_.built()) ? 0.0 : INFINITY;
+  // So are the force pass's particle records, which saves that pass a loop
+  // and its barrier. Not in a rank's share: its ghosts change after this.
+  // A list rebuild before the forces frees the records (rebuild_if_needed),
+  // and the force pass then fills them itself.
+  const ParticleRecords records =
+      domain_ ? ParticleRecords{} : force_records(config_.law, workspace_, n);
   // One synchronisation: the loop's own barrier is left out (nowait), the
   // region's end waits for every thread and combines the reduction.
 #pragma omp parallel reduction(max : max_d2)
@@ -100,8 +128,11 @@ double Simulation::predict(const I& integrator) {
       integrator.predict(particles_, ParticleRange{b, e});
       max_d2 = std::max(max_d2, neighbors_.max_displacement2(
                                     particles_, b, e, domain_ ? domain_->owned().data() : nullptr));
+      if (records.place)
+        detail::fill_records(particles_, records, std::uint32_t(b), std::uint32_t(e));
     }
   }
+  workspace_.records_current = records.place != nullptr;
   return std::sqrt(max_d2);
 }
 
@@ -140,10 +171,10 @@ void Simulation::rebuild_if_needed(double moved) {
 }
 
 template <class C>
-void Simulation::forces_and_correct(const C& corrector) {
+void Simulation::forces_and_correct(const C& corrector, Lookahead* next) {
   workspace_.counted_rows = domain_ ? domain_->owned().data() : nullptr;
   stats_ = compute_forces(config_.law, particles_, neighbors_, walls_, config_.gravity, config_.dt,
-                          workspace_, corrector);
+                          workspace_, corrector, next);
   if (domain_) stats_ = domain_->sum_over_ranks(stats_);
 }
 

@@ -6,10 +6,15 @@
 // -> forces at the predicted state, each block corrected as soon as its
 // forces are final. The integrator (integrate/) says what predict and
 // correct do: Gear-6's predictor and corrector, or Verlet's kick + drift and
-// kick.
+// kick. Within one advance() over several steps, the next step's predictor
+// runs inside the force pass of the one before (forces.hpp, Lookahead), so
+// that each step reads and writes the particles' state once; the bits are
+// those of one step at a time, and the state is read between calls only.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
+#include <optional>
 
 #include "demix/contact/laws.hpp"
 #include "demix/engine/domain.hpp"
@@ -47,7 +52,19 @@ class Simulation {
   StepClock clock() const { return {steps_, steps_since_origin_, time_origin_, frozen_}; }
 
   /// Advances by one time step.
-  void step();
+  void step() { advance(1); }
+
+  /// What advance() did.
+  struct Advanced {
+    std::uint64_t steps = 0;            ///< time steps taken
+    double max_relative_overlap = 0.0;  ///< the deepest of their force passes
+  };
+  /// Advances by up to `steps` time steps (at least one), and stops after a
+  /// step whose deepest relative overlap (last_forces()) exceeds
+  /// overlap_limit, so that the caller sees that step's state. The bits are
+  /// those of as many step() calls: only the passes over the particles are
+  /// fewer (the header's comment).
+  Advanced advance(std::uint64_t steps, double overlap_limit = INFINITY);
 
   /// Simulated time, s. Bodies move with this clock unless frozen.
   double time() const { return time_origin_ + double(steps_since_origin_) * config_.dt; }
@@ -93,8 +110,11 @@ class Simulation {
   // (visited once per call, not per particle).
   template <class I>
   void start_with(const I& integrator);
+  /// One step; with `next`, the force pass predicts the step after it too.
   template <class I>
-  void step_with(const I& integrator);
+  void step_with(const I& integrator, Lookahead* next);
+  /// One step of the attached ranks.
+  void step_ranks();
   /// The predictor over all particles; returns the largest distance a
   /// particle moved since the last list build (m), measured in the same pass.
   template <class I>
@@ -107,7 +127,7 @@ class Simulation {
   void sync() const;
   /// The forces, with the corrector fused into the force pass.
   template <class C>
-  void forces_and_correct(const C& corrector);
+  void forces_and_correct(const C& corrector, Lookahead* next = nullptr);
 
   Particles particles_;
   WallSet walls_;
@@ -120,6 +140,9 @@ class Simulation {
   double time_origin_ = 0.0;
   std::uint64_t steps_since_origin_ = 0;
   bool frozen_ = false;
+  /// Set within advance(): the particles are at the next step's prediction,
+  /// and this is the largest distance one moved since the last list build, m.
+  std::optional<double> predicted_moved_;
   RankDomain* domain_ = nullptr;  ///< a share's decomposition
   RemoteRanks* ranks_ = nullptr;  ///< rank 0's link to the ranks that step it
   bool dirty_ = false;            ///< to scatter before the next step

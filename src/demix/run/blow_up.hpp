@@ -15,6 +15,10 @@ class BlowUpGuard {
   BlowUpGuard(const Simulation& sim, double max_overlap, const Checkpointer& checkpoints)
       : sim_(sim), max_overlap_(max_overlap), checkpoints_(checkpoints) {}
 
+  /// The largest overlap allowed, relative to a radius: a run of steps
+  /// stops at a step beyond it (Simulation::advance), for quick_check().
+  double overlap_limit() const { return max_overlap_; }
+
   /// Cheap, for every step: the largest overlap the last force pass saw.
   void quick_check() const {
     if (sim_.last_forces().max_relative_overlap > max_overlap_) check();

@@ -133,7 +133,8 @@ class Run {
   PhasePlan preparation_plan();
   PhasePlan production_plan();
   void advance(PhasePlan& plan);
-  void tune_threads();
+  std::uint64_t run_length(const PhasePlan& plan, std::uint64_t step) const;
+  void tune_threads(std::uint64_t steps);
   void end_preparation();
   void start_production();
 
@@ -260,25 +261,28 @@ void Run::restore(Checkpoint&& c) {
 
 /// The step loop of every phase. A phase started afresh begins (plan.begin)
 /// and is observed at step 0; a resumed one continues after its checkpoint's
-/// step. After each step the end condition is tested on its schedule, then
-/// every observer whose trigger says so fires, in order. An observer never
-/// sees a step after the last.
+/// step. The steps go in runs (run_length): up to the next step at which the
+/// end condition is tested or an observer may fire by its schedule. After
+/// each run the end condition is tested on its schedule, then the blow-up
+/// guard looks at the last force pass (a run stops at a step beyond the
+/// guard's overlap), then every observer whose trigger says so fires, in
+/// order. An observer never sees a step after the last.
 void Run::advance(PhasePlan& plan) {
   const bool fresh = std::exchange(resumed_in_, std::nullopt) != plan.phase;
   progress_ = Progress(show_, plan.label, plan.duration);
   if (fresh && plan.begin) plan.begin();
   first_step_ = prog_.step;
   const auto notify = [&](const StepInfo& s) {
+    guard_.quick_check();  // at every step asked, before the observers
     for (Observer& o : plan.observers)
       if (o.when(s)) o.action(s);
   };
   if (fresh) notify({0, false});
   for (std::uint64_t k = prog_.step; k < plan.max_steps;) {
-    sim_.step();
-    tune_threads();
-    prog_.step = ++k;
-    prog_.max_overlap_sample =
-        std::max(prog_.max_overlap_sample, sim_.last_forces().max_relative_overlap);
+    const Simulation::Advanced run = sim_.advance(run_length(plan, k), guard_.overlap_limit());
+    tune_threads(run.steps);
+    prog_.step = k += run.steps;
+    prog_.max_overlap_sample = std::max(prog_.max_overlap_sample, run.max_relative_overlap);
     StepInfo now{k, k == plan.max_steps};
     if (plan.ended && plan.end_test(now) && plan.ended()) now.last = true;
     notify(now);
@@ -287,11 +291,27 @@ void Run::advance(PhasePlan& plan) {
   progress_.finish();
 }
 
-/// After each step: counts it, and lets the tuner change the thread count
-/// for the next ones.
-void Run::tune_threads() {
-  ++steps_at_[std::size_t(threads_now_ - 1)];
-  ++session_steps_;
+/// The steps after `step` that may run before anything looks at the state:
+/// to the next step of the end test's or an observer's schedule, the
+/// phase's end, at most kMaxRun and about kRunParticleSteps particle-steps
+/// (a stop request and the progress display wait for a run's end), one
+/// while the thread tuner probes (it times the steps).
+std::uint64_t Run::run_length(const PhasePlan& plan, std::uint64_t step) const {
+  constexpr std::uint64_t kMaxRun = 16, kRunParticleSteps = std::uint64_t(1) << 20;
+  if (tuner_ && tuner_->probing()) return 1;
+  std::uint64_t next = std::min(plan.max_steps, plan.end_test.next_from(step + 1));
+  for (const Observer& o : plan.observers)
+    next = std::min(next, o.when.next_from(step + 1));
+  const std::uint64_t cap = std::clamp<std::uint64_t>(
+      std::uint64_t(double(kRunParticleSteps) / std::max(n_, 1.0)), 1, kMaxRun);
+  return std::min(next - step, cap);
+}
+
+/// After each run of steps: counts them, and lets the tuner change the
+/// thread count for the next ones.
+void Run::tune_threads(std::uint64_t steps) {
+  steps_at_[std::size_t(threads_now_ - 1)] += steps;
+  session_steps_ += steps;
   if (!tuner_) return;
   const int t = tuner_->update(session_steps_, wall_.seconds());
   if (t != threads_now_) omp_set_num_threads(threads_now_ = t);
@@ -309,7 +329,6 @@ PhasePlan Run::preparation_plan() {
                     sim_.particles().kinetic_energy() / n_ < prep.kinetic_energy;
     return prog_.settled;
   };
-  p.observers.push_back({Trigger::always(), [this](const StepInfo&) { guard_.quick_check(); }});
   p.observers.push_back(
       {Trigger::periodic(check_every), [this](const StepInfo&) { guard_.check(); }});
   p.observers.push_back(checkpoint_observer(check_every));
@@ -346,7 +365,6 @@ PhasePlan Run::production_plan() {
   std::vector<std::uint64_t> snapshot_steps;
   for (const auto& s : snapshots_)
     snapshot_steps.push_back(s.first);
-  p.observers.push_back({Trigger::always(), [this](const StepInfo&) { guard_.quick_check(); }});
   p.observers.push_back({samples, [this](const StepInfo&) { guard_.check(); }});
   p.observers.push_back({samples, [this](const StepInfo&) { write_sample(); }});
   if (lock_.periodic)

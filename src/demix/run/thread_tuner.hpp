@@ -52,6 +52,9 @@ class ThreadTuner {
 
   /// The thread count to use for the next steps.
   int threads() const { return current_; }
+  /// A probe is measuring: it wants to be asked after every step (a losing
+  /// probe ends after early_window).
+  bool probing() const { return mode_ == Mode::kProbe; }
 
   /// Called after steps (any number of them) with the total number of steps
   /// done and the wall clock (s, any origin, non-decreasing). Returns the

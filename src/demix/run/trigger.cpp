@@ -103,6 +103,33 @@ bool Trigger::operator()(const StepInfo& s) {
   return false;
 }
 
+std::uint64_t Trigger::next_from(std::uint64_t step) const {
+  switch (kind_) {
+    case Kind::kAlways:
+      return step;
+    case Kind::kPeriodic:
+      return (step + period_ - 1) / period_ * period_;
+    case Kind::kOn: {
+      const auto it = std::lower_bound(steps_.begin() + std::ptrdiff_t(next_), steps_.end(), step);
+      return it == steps_.end() ? kNotScheduled : *it;
+    }
+    case Kind::kStart:
+      return step == 0 ? 0 : kNotScheduled;
+    case Kind::kNever:
+    case Kind::kLast:
+    case Kind::kStopRequested:
+    case Kind::kWallClock:
+      return kNotScheduled;
+    case Kind::kOr:
+      return std::min(parts_[0].next_from(step), parts_[1].next_from(step));
+    case Kind::kAnd:  // not before both may fire
+      return std::max(parts_[0].next_from(step), parts_[1].next_from(step));
+    case Kind::kNot:  // whenever its part does not fire
+      return step;
+  }
+  return step;
+}
+
 std::uint64_t steps_in(double seconds, double dt) {
   return std::max<std::uint64_t>(1, std::uint64_t(std::llround(seconds / dt)));
 }

@@ -11,6 +11,10 @@
 // the wall-clock condition depends on how fast the run goes, and it is meant
 // for what does not change the results (the progress display).
 //
+// The step loop asks the triggers after a run of steps, not after each
+// (next_from): a stop request and the wall clock are then seen at most a
+// few steps late.
+//
 // Asking a trigger allocates nothing and calls nothing virtual.
 #pragma once
 
@@ -53,6 +57,15 @@ class Trigger {
 
   /// Whether to fire at this step.
   bool operator()(const StepInfo& s);
+
+  /// The first step from `step` on at which the schedule may fire (a lower
+  /// bound; kNotScheduled if none): the step loop runs the steps before it
+  /// without asking (Run::advance). The phase's last step and the
+  /// conditions on the world (a stop request, wall-clock time) are no part
+  /// of a schedule: the loop asks every trigger at its last step and at
+  /// least every few steps (Run::run_length), and these conditions then.
+  std::uint64_t next_from(std::uint64_t step) const;
+  static constexpr std::uint64_t kNotScheduled = UINT64_MAX;
 
  private:
   enum class Kind : std::uint8_t {

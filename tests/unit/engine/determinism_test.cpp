@@ -3,13 +3,15 @@
 // wall contacts, and a bar that moves into the spheres) at 1, 2 and 3
 // threads, and with the count changing between steps, for every contact law
 // and both integrators, with the edge corrections of the integrator (as a run
-// has them).
+// has them); and in runs of steps (Simulation::advance) as in single steps.
 #include <gtest/gtest.h>
 #include <omp.h>
 
 #include <xmmintrin.h>
 
+#include <algorithm>
 #include <cstring>
+#include <vector>
 
 #include "demix/io/particle_csv.hpp"
 #include "engine_fixture.hpp"
@@ -128,6 +130,91 @@ TEST(Determinism, Gear6HertzMindlinSameBitsForOneTwoThreeThreads) {
 TEST(Determinism, VerletHertzMindlinSameBitsForOneTwoThreeThreads) {
   expect_identical_across_threads(
       IntegratorKind::kVerlet, test::hertz_mindlin_law(test::sampling_of(IntegratorKind::kVerlet)));
+}
+
+/// The same run in runs of advance() (the next step predicted inside the
+/// force pass of the one before), with the thread count changing between
+/// runs; the lengths cycle through runs.
+Final run_in_runs(const std::vector<std::uint64_t>& runs, const SimulationConfig& config) {
+  const int saved = omp_get_max_threads();
+  Simulation sim(test::busy_particles(), test::busy_walls(), config);
+  sim.freeze_bodies(false);
+  sim.reset_clock(kBarStart);
+  Final f;
+  for (std::uint64_t k = 0, r = 0; k < std::uint64_t(kSteps); ++r) {
+    omp_set_num_threads(1 + int(r % 2));
+    const std::uint64_t n = std::min(runs[r % runs.size()], std::uint64_t(kSteps) - k);
+    const Simulation::Advanced done = sim.advance(n);
+    EXPECT_EQ(done.steps, n);
+    k += done.steps;
+  }
+  omp_set_num_threads(saved);
+  f.csv = particle_csv(sim.particles());
+  f.pair_springs = sim.neighbors().pairs.spring;
+  f.wall_springs = sim.neighbors().walls.spring;
+  f.rebuilds = sim.neighbors().rebuilds();
+  f.stats = sim.last_forces();
+  return f;
+}
+
+void expect_runs_identical_to_steps(IntegratorKind integrator) {
+  const SimulationConfig config =
+      test::busy_config(integrator, test::paper_law(test::sampling_of(integrator)));
+  const Final steps = run(1, config);
+  ASSERT_GT(steps.rebuilds, 2u) << "runs should span list rebuilds";
+  for (const std::vector<std::uint64_t>& runs :
+       {std::vector<std::uint64_t>{16}, {2}, {1, 5, 16, 3, 7}}) {
+    const Final runs_of = run_in_runs(runs, config);
+    EXPECT_EQ(runs_of.csv, steps.csv) << "runs of " << runs.front();
+    EXPECT_TRUE(same_bits(runs_of.pair_springs, steps.pair_springs));
+    EXPECT_TRUE(same_bits(runs_of.wall_springs, steps.wall_springs));
+    EXPECT_EQ(runs_of.rebuilds, steps.rebuilds);
+    EXPECT_EQ(runs_of.stats.max_relative_overlap, steps.stats.max_relative_overlap);
+  }
+}
+
+TEST(Determinism, Gear6RunsOfStepsGiveTheBitsOfSingleSteps) {
+  expect_runs_identical_to_steps(IntegratorKind::kGear6);
+}
+
+TEST(Determinism, VerletRunsOfStepsGiveTheBitsOfSingleSteps) {
+  expect_runs_identical_to_steps(IntegratorKind::kVerlet);
+}
+
+TEST(Determinism, ARunStopsAfterTheFirstStepBeyondTheOverlapLimit) {
+  // The limit: the deepest overlap of the steps before the first step from
+  // the 20th on that goes deeper than all before it (the bar pushes in).
+  const SimulationConfig config = test::busy_config();
+  Simulation single(test::busy_particles(), test::busy_walls(), config);
+  single.freeze_bodies(false);
+  single.reset_clock(kBarStart);
+  std::vector<double> overlap;
+  for (int k = 0; k < kSteps; ++k) {
+    single.step();
+    overlap.push_back(single.last_forces().max_relative_overlap);
+  }
+  std::size_t first = 20;
+  while (first < overlap.size() &&
+         !(overlap[first] > *std::max_element(overlap.begin(), overlap.begin() + long(first))))
+    ++first;
+  ASSERT_LT(first, overlap.size()) << "the test wants a step deeper than all before it";
+  const double limit = *std::max_element(overlap.begin(), overlap.begin() + long(first));
+
+  Simulation runs(test::busy_particles(), test::busy_walls(), config);
+  runs.freeze_bodies(false);
+  runs.reset_clock(kBarStart);
+  const Simulation::Advanced done = runs.advance(400, limit);
+  EXPECT_EQ(done.steps, first + 1);
+  EXPECT_EQ(runs.last_forces().max_relative_overlap, overlap[first]);
+  EXPECT_EQ(done.max_relative_overlap,
+            *std::max_element(overlap.begin(), overlap.begin() + long(first) + 1));
+  // The state is that step's, corrected: the same bits as single steps.
+  Simulation again(test::busy_particles(), test::busy_walls(), config);
+  again.freeze_bodies(false);
+  again.reset_clock(kBarStart);
+  for (std::size_t k = 0; k <= first; ++k)
+    again.step();
+  EXPECT_EQ(particle_csv(runs.particles()), particle_csv(again.particles()));
 }
 
 #if defined(__x86_64__)

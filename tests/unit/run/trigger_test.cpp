@@ -44,8 +44,7 @@ TEST(Trigger, StartLastAndCombinations) {
   // A sample schedule: every 4 steps and the last.
   EXPECT_EQ(fired(Trigger::periodic(4) | Trigger::last(), 10), (Steps{0, 4, 8, 10}));
   // A checkpoint schedule: the start and every 4 steps, never the last.
-  EXPECT_EQ(fired((Trigger::start() | Trigger::periodic(4)) & !Trigger::last(), 8),
-            (Steps{0, 4}));
+  EXPECT_EQ(fired((Trigger::start() | Trigger::periodic(4)) & !Trigger::last(), 8), (Steps{0, 4}));
   EXPECT_EQ(fired(Trigger::periodic(2) & Trigger::periodic(3), 12), (Steps{0, 6, 12}));
 }
 
@@ -64,6 +63,45 @@ TEST(Trigger, StopRequestedFollowsTheSignal) {
   EXPECT_EQ(stop_signal(), SIGTERM);
   EXPECT_TRUE(t({2, false}));
   EXPECT_FALSE(t({3, true}));  // never at a phase's last step
+}
+
+/// The first step from s on at which t fires among steps 0..last (the last
+/// one flagged), kNotScheduled if none.
+std::uint64_t first_firing(const Trigger& t, std::uint64_t s, std::uint64_t last) {
+  Trigger copy = t;  // asking changes an `on` trigger's position
+  for (std::uint64_t k = s; k <= last; ++k)
+    if (copy({k, k == last})) return k;
+  return Trigger::kNotScheduled;
+}
+
+TEST(Trigger, NextFromIsTheNextStepOfASchedule) {
+  const std::uint64_t last = 40, horizon = 100;
+  // Pure schedules: exactly the next step at which they fire.
+  for (const Trigger& t :
+       {Trigger::periodic(4), Trigger::on({7, 0, 3, 3, 12}), Trigger::start(), Trigger::always(),
+        Trigger::never(), Trigger::periodic(6) | Trigger::on({5, 31})})
+    for (std::uint64_t s = 0; s < last; ++s) {
+      const std::uint64_t next = t.next_from(s);
+      EXPECT_EQ(next <= horizon ? next : Trigger::kNotScheduled, first_firing(t, s, horizon))
+          << "from step " << s;
+    }
+  // Both, a negation or the last step: a lower bound, never after a firing.
+  for (const Trigger& t : {(Trigger::start() | Trigger::periodic(8)) & !Trigger::last(),
+                           Trigger::periodic(5) | Trigger::last(), !Trigger::periodic(3),
+                           Trigger::periodic(2) & Trigger::periodic(3)})
+    for (std::uint64_t s = 0; s <= last; ++s)
+      EXPECT_LE(t.next_from(s), first_firing(t, s, last)) << "from step " << s;
+  // A checkpoint's schedule runs to its next period, not step by step.
+  EXPECT_EQ(((Trigger::start() | Trigger::periodic(8)) & !Trigger::last()).next_from(1), 8u);
+  // The world's conditions are no schedule: asked at the ends of runs.
+  EXPECT_EQ(Trigger::wall_clock(0.0).next_from(3), Trigger::kNotScheduled);
+  EXPECT_EQ(Trigger::stop_requested().next_from(3), Trigger::kNotScheduled);
+  EXPECT_EQ(Trigger::last().next_from(3), Trigger::kNotScheduled);
+  // An `on` trigger asked up to a step looks from there.
+  Trigger on = Trigger::on({2, 5, 9});
+  EXPECT_FALSE(on({6, false}));
+  EXPECT_EQ(on.next_from(7), 9u);
+  EXPECT_EQ(on.next_from(10), Trigger::kNotScheduled);
 }
 
 TEST(Trigger, StepsInSimulatedTime) {
