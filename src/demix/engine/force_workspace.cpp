@@ -1,5 +1,7 @@
 #include "demix/engine/force_workspace.hpp"
 
+#include <algorithm>
+
 #include "demix/core/free_memory.hpp"
 
 namespace demix {
@@ -49,6 +51,57 @@ void ForceWorkspace::release() {
   reaction = {};
   free_memory(slot);
   free_memory(records_);
+}
+
+void ForceWorkspace::LoopSplit::prepare(int threads) {
+  const std::size_t t = std::size_t(threads);
+  if (speed_.size() != t) speed_.assign(t, 0.0);  // a new team: measured again
+  seconds_.assign(t, 0.0);
+  share_.assign(t + 1, 0.0);
+  const bool known = std::all_of(speed_.begin(), speed_.end(), [](double v) { return v > 0.0; });
+  for (std::size_t k = 0; k < t; ++k)
+    share_[k + 1] = share_[k] + (known ? speed_[k] : 1.0);
+  for (double& v : share_)
+    v /= share_[t];
+}
+
+std::uint32_t ForceWorkspace::LoopSplit::edge(int t, int threads) const {
+  if (t <= 0 || particles == 0) return 0;
+  if (t >= threads) return particles;
+  const double share = std::size_t(threads) + 1 == share_.size()
+                           ? share_[std::size_t(t)]
+                           : double(t) / double(threads);  // not prepared for this team
+  const double target = cost.back() * share;
+  // The block in which the cost reaches the target, and the particle in it.
+  const std::size_t b =
+      std::size_t(std::upper_bound(cost.begin(), cost.end(), target) - cost.begin()) - 1;
+  if (b + 1 >= cost.size()) return particles;
+  const std::uint32_t first = std::uint32_t(b) * block,
+                      in_block = std::min(particles, first + block) - first;
+  const double part = (target - cost[b]) / (cost[b + 1] - cost[b]);
+  return std::min(particles, first + std::uint32_t(std::lround(part * in_block)));
+}
+
+double ForceWorkspace::LoopSplit::cost_at(std::uint32_t particle) const {
+  const std::size_t b = particle / block;
+  if (b + 1 >= cost.size()) return cost.back();
+  const std::uint32_t first = std::uint32_t(b) * block,
+                      in_block = std::min(particles, first + block) - first;
+  return cost[b] + (cost[b + 1] - cost[b]) * double(particle - first) / double(in_block);
+}
+
+void ForceWorkspace::LoopSplit::learn() {
+  // Smoothed over about five passes: a thread that lost its core for a
+  // while takes less work for a few steps.
+  constexpr double kWeight = 0.2;
+  const int threads = int(seconds_.size());
+  for (int t = 0; t < threads; ++t) {
+    const double work = cost_at(edge(t + 1, threads)) - cost_at(edge(t, threads));
+    const double s = seconds_[std::size_t(t)];
+    if (work <= 0.0 || s <= 0.0) continue;
+    double& v = speed_[std::size_t(t)];
+    v = v > 0.0 ? (1.0 - kWeight) * v + kWeight * work / s : work / s;
+  }
 }
 
 void ForceWorkspace::ensure_threads(int n) {

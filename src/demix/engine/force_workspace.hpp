@@ -262,6 +262,35 @@ class ForceWorkspace {
   /// does not use them: builds without AVX-512).
   static std::size_t record_bytes_per_particle();
 
+  /// How the threads split one of the pass's loops over particles: into
+  /// contiguous ranges of the estimated cost (forces.cpp, cost_blocks), each
+  /// thread's in proportion to the speed it showed in the passes before, so
+  /// that the threads reach the loop's end together. Which thread takes a
+  /// particle changes no bit of the results.
+  class LoopSplit {
+   public:
+    /// Prefix sums of the blocks' costs: cost[b] for blocks [0, b) of
+    /// `block` particles each, of `particles` in all; within a block the
+    /// cost counts as spread evenly.
+    std::vector<double> cost;
+    std::uint32_t block = 1, particles = 0;
+    /// Before the pass's region, for a team of `threads`.
+    void prepare(int threads);
+    /// The first particle of thread t of `threads` (t = threads: the end).
+    std::uint32_t edge(int t, int threads) const;
+    /// Thread t's time (s) for its blocks in this pass.
+    void timed(int t, double seconds) { seconds_[std::size_t(t)] = seconds; }
+    /// After the region: each thread's speed from its time and its blocks.
+    void learn();
+
+   private:
+    double cost_at(std::uint32_t particle) const;  ///< of the particles before it
+    std::vector<double> speed_;    ///< per thread: cost per second, smoothed; 0 unknown
+    std::vector<double> share_;    ///< prefix sums of the speeds' shares
+    std::vector<double> seconds_;  ///< per thread, this pass
+  };
+  LoopSplit row_split, gather_split;
+
   /// Which rows' pairs the pass's statistics count (a rank counts the rows
   /// of the particles it owns, parallel/); null: all.
   const std::uint8_t* counted_rows = nullptr;

@@ -4,6 +4,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <type_traits>
 #include <utility>
@@ -460,6 +461,54 @@ void gather_reactions(Particles& p, const PairList& pl, const ReactionColumns& r
   }
 }
 
+/// The end of the block that particle i is in, or `end` if sooner: a
+/// thread's range of particles goes in pieces of whole blocks but at its
+/// ends.
+std::uint32_t block_end(std::uint32_t i, std::uint32_t end) {
+  return std::min(end, (i / kRowsPerBlock + 1) * kRowsPerBlock);
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+/// The estimated costs of the pass's two loops over blocks, in units of a
+/// pair entry's listing, law and sum (rough shares of a profile of the
+/// paper's bed; LoopSplit's measured speeds correct what they miss): the
+/// rows' loop, its pair and wall entries and its particles; the gathers'
+/// loop (reactions, corrector, predictor), its transposed entries and its
+/// particles. A half list gives the first rows the most pairs and the last
+/// the most reactions to gather: split by particles, the threads waited for
+/// each other at both ends of the pass (on the paper's bed 55 % of the
+/// touching pairs were in the first half of the rows).
+struct BlockCosts {
+  static constexpr double kPairEntry = 1.0, kWallEntry = 2.5, kRow = 0.5;
+  static constexpr double kColumnEntry = 0.3, kParticle = 1.5;
+};
+
+/// Prefix sums of the blocks' estimated costs in the rows' loop and in the
+/// gathers' loop (BlockCosts), for their LoopSplit.
+void cost_blocks(const NeighborSearch& nb, std::uint32_t n, std::uint32_t blocks,
+                 ForceWorkspace::LoopSplit& row_split, ForceWorkspace::LoopSplit& gather_split) {
+  const PairList& pl = nb.pairs;
+  const WallList& wl = nb.walls;
+  for (ForceWorkspace::LoopSplit* s : {&row_split, &gather_split})
+    s->block = kRowsPerBlock, s->particles = n;
+  std::vector<double>&rows = row_split.cost, &gathers = gather_split.cost;
+  rows.resize(blocks + 1);
+  gathers.resize(blocks + 1);
+  rows[0] = gathers[0] = 0.0;
+  for (std::uint32_t blk = 0; blk < blocks; ++blk) {
+    const std::uint32_t i0 = blk * kRowsPerBlock, i1 = std::min(n, i0 + kRowsPerBlock);
+    rows[blk + 1] = rows[blk] + BlockCosts::kPairEntry * (pl.row_start[i1] - pl.row_start[i0]) +
+                    BlockCosts::kWallEntry * (wl.row_start[i1] - wl.row_start[i0]) +
+                    BlockCosts::kRow * (i1 - i0);
+    gathers[blk + 1] = gathers[blk] +
+                       BlockCosts::kColumnEntry * (pl.col_start[i1] - pl.col_start[i0]) +
+                       BlockCosts::kParticle * (i1 - i0);
+  }
+}
+
 /// The records the force pass reads for Law: none without the AVX-512
 /// listing, no motion records where no kernel of the law reads them.
 template <class Law>
@@ -493,11 +542,15 @@ ForceStats compute(const Law& law, Particles& p, NeighborSearch& nb, const WallS
 
   const ParticleRecords records = records_for<Law>(ws, n);
   const bool fill = !std::exchange(ws.records_current, false);
+  cost_blocks(nb, n, blocks, ws.row_split, ws.gather_split);
+  ws.row_split.prepare(omp_get_max_threads());
+  ws.gather_split.prepare(omp_get_max_threads());
 
 #pragma omp parallel reduction(+ : pair_contacts, wall_contacts) reduction(max : max_rel, next_d2)
   {
     const FlushDenormals ftz;
-    Block& b = ws.block(omp_get_thread_num());
+    const int thread = omp_get_thread_num(), threads = omp_get_num_threads();
+    Block& b = ws.block(thread);
 #if DEMIX_AVX512_LISTING
     // The records the listing and the kernel load, complete before any
     // block reads its partners': filled here unless the step's predictor
@@ -509,15 +562,17 @@ ForceStats compute(const Law& law, Particles& p, NeighborSearch& nb, const WallS
                              std::min(n, (blk + 1) * kRowsPerBlock));
     }
 #endif
-#pragma omp for schedule(static) nowait
-    for (std::uint32_t blk = 0; blk < blocks; ++blk) {
-      const std::uint32_t i0 = blk * kRowsPerBlock, i1 = std::min(n, i0 + kRowsPerBlock);
+    const auto rows_start = std::chrono::steady_clock::now();
+    const std::uint32_t rows_end = ws.row_split.edge(thread + 1, threads);
+    for (std::uint32_t i0 = ws.row_split.edge(thread, threads), i1; i0 < rows_end; i0 = i1) {
+      i1 = block_end(i0, rows_end);
       const BlockStats st =
           sum_rows(law, p, nb, walls, dt, b, reactions, slot, ws.counted_rows, records, i0, i1);
       pair_contacts += st.counted_pairs;
       wall_contacts += st.walls;
       max_rel = std::max(max_rel, st.max_rel);
     }
+    ws.row_split.timed(thread, seconds_since(rows_start));
     // Every thread decides alike, from every thread's deepest overlap, whether
     // to predict the next step (a NaN does not pass).
     b.max_relative_overlap = max_rel;
@@ -525,18 +580,19 @@ ForceStats compute(const Law& law, Particles& p, NeighborSearch& nb, const WallS
     bool predict = false;
     if constexpr (Predicts<C>) {
       predict = next != nullptr;
-      for (int t = 0; t < omp_get_num_threads(); ++t)
+      for (int t = 0; t < threads; ++t)
         predict = predict && ws.block(t).max_relative_overlap <= next->overlap_limit;
     }
-    if (omp_get_thread_num() == 0) {
+    if (thread == 0) {
       predicted = predict;
     }
     // Each block's forces are final once the reactions are in: corrected
     // at once, while in cache (and predicted for the next step). No barrier
     // of its own: the region's end is the step's last synchronisation.
-#pragma omp for schedule(static) nowait
-    for (std::uint32_t blk = 0; blk < blocks; ++blk) {
-      const std::uint32_t j0 = blk * kRowsPerBlock, j1 = std::min(n, j0 + kRowsPerBlock);
+    const auto gathers_start = std::chrono::steady_clock::now();
+    const std::uint32_t gathers_end = ws.gather_split.edge(thread + 1, threads);
+    for (std::uint32_t j0 = ws.gather_split.edge(thread, threads), j1; j0 < gathers_end; j0 = j1) {
+      j1 = block_end(j0, gathers_end);
       gather_reactions(p, nb.pairs, reactions, slot, gravity, j0, j1);
       corrector.correct(p, ParticleRange{j0, j1});
       if constexpr (Predicts<C>)
@@ -546,7 +602,10 @@ ForceStats compute(const Law& law, Particles& p, NeighborSearch& nb, const WallS
           if (records.place) detail::fill_records(p, records, j0, j1);
         }
     }
+    ws.gather_split.timed(thread, seconds_since(gathers_start));
   }
+  ws.row_split.learn();
+  ws.gather_split.learn();
   if (next) {
     next->predicted = predicted;
     next->moved = std::sqrt(next_d2);

@@ -31,9 +31,11 @@ namespace demix {
 
 /// Particles per block of the force pass's loops (engine/forces.cpp), and of
 /// the step's other loops over particles and the rows a rebuild gives each
-/// thread: all use the same blocks, so that with the same static schedule a
-/// thread works on the same particles in every loop and finds them in its own
-/// cache. A block's contacts and their results stay in the L1 cache.
+/// thread: the predictor and the rebuild split the blocks evenly among the
+/// threads (a static schedule), the force pass by their cost
+/// (ForceWorkspace::LoopSplit), so that a thread works on nearly the same
+/// particles in every loop and finds them in its own cache. A block's
+/// contacts and their results stay in the L1 cache.
 inline constexpr std::uint32_t kParticlesPerBlock = 64;
 
 /// Particle pairs that may touch (half list, i < j), with contact history.
