@@ -522,6 +522,22 @@ template <class C>
 concept Predicts = requires(const C& c, Particles& p, ParticleRange r) {
   c.predict(p, r);
 };
+/// An integrator with its corrector and predictor in one pass (Gear6).
+template <class C>
+concept CorrectsAndPredicts = requires(const C& c, Particles& p, ParticleRange r) {
+  c.correct_and_predict(p, r);
+};
+
+/// A block's corrector, then the next step's predictor if asked (a
+/// corrector that predicts): in one pass where the integrator has one.
+template <class C>
+void correct_block(const C& c, Particles& p, ParticleRange r, bool predict) {
+  if constexpr (CorrectsAndPredicts<C>)
+    if (predict) return c.correct_and_predict(p, r);
+  c.correct(p, r);
+  if constexpr (Predicts<C>)
+    if (predict) c.predict(p, r);
+}
 
 template <class Law, class C>
 ForceStats compute(const Law& law, Particles& p, NeighborSearch& nb, const WallSet& walls,
@@ -594,13 +610,11 @@ ForceStats compute(const Law& law, Particles& p, NeighborSearch& nb, const WallS
     for (std::uint32_t j0 = ws.gather_split.edge(thread, threads), j1; j0 < gathers_end; j0 = j1) {
       j1 = block_end(j0, gathers_end);
       gather_reactions(p, nb.pairs, reactions, slot, gravity, j0, j1);
-      corrector.correct(p, ParticleRange{j0, j1});
-      if constexpr (Predicts<C>)
-        if (predict) {
-          corrector.predict(p, ParticleRange{j0, j1});
-          next_d2 = std::max(next_d2, nb.max_displacement2(p, j0, j1));
-          if (records.place) detail::fill_records(p, records, j0, j1);
-        }
+      correct_block(corrector, p, ParticleRange{j0, j1}, predict);
+      if (predict) {
+        next_d2 = std::max(next_d2, nb.max_displacement2(p, j0, j1));
+        if (records.place) detail::fill_records(p, records, j0, j1);
+      }
     }
     ws.gather_split.timed(thread, seconds_since(gathers_start));
   }

@@ -55,6 +55,19 @@ class Gear6 {
                       components(p.w_deriv[1]), components(p.w_deriv[2]), components(p.w_deriv[3]));
   }
 
+  /// correct() then predict() in one pass over the values: the same
+  /// operations in the same order, so the same bits, with each value loaded
+  /// and stored once (the step that predicts the next, Simulation::advance).
+  void correct_and_predict(Particles& p, ParticleRange r) const {
+    correct_predict_positions(r.begin, r.end, 0.5 * dt_ * dt_, dt_, inv_dt_, components(p.force),
+                              p.inv_mass.data(), components(p.x), components(p.v),
+                              components(p.x_deriv[0]), components(p.x_deriv[1]),
+                              components(p.x_deriv[2]), components(p.x_deriv[3]));
+    correct_predict_rotations(r.begin, r.end, dt_, components(p.torque), p.inv_inertia.data(),
+                              components(p.w), components(p.w_deriv[0]), components(p.w_deriv[1]),
+                              components(p.w_deriv[2]), components(p.w_deriv[3]));
+  }
+
   /// Corrects with the force and torque evaluated at the predicted state.
   void correct(Particles& p, ParticleRange r) const {
     correct_positions(r.begin, r.end, 0.5 * dt_ * dt_, inv_dt_, components(p.force),
@@ -112,6 +125,54 @@ class Gear6 {
         q3[k] += kPosition[3] * dq;
         q4[k] += kPosition[4] * dq;
         q5[k] += kPosition[5] * dq;
+      }
+    }
+  }
+
+  // correct_positions() then predict_positions(), element by element.
+  static void correct_predict_positions(std::size_t i0, std::size_t i1, double half_dt2, double dt,
+                                        double inv_dt, const double* __restrict f,
+                                        const double* __restrict inv_m, double* __restrict x,
+                                        double* __restrict v, double* __restrict q2,
+                                        double* __restrict q3, double* __restrict q4,
+                                        double* __restrict q5) {
+    for (std::size_t i = i0; i < i1; ++i) {
+      const double s = half_dt2 * inv_m[i];
+      for (std::size_t c = 0; c < 3; ++c) {
+        const std::size_t k = 3 * i + c;
+        const double dq = f[k] * s - q2[k];
+        const double xc = x[k] + kPosition[0] * dq, vc = v[k] + (kPosition[1] * inv_dt) * dq,
+                     q2c = q2[k] + dq, q3c = q3[k] + kPosition[3] * dq,
+                     q4c = q4[k] + kPosition[4] * dq, q5c = q5[k] + kPosition[5] * dq;
+        const double q1 = vc * dt;
+        x[k] = xc + (q1 + q2c + q3c + q4c + q5c);
+        v[k] = (q1 + 2.0 * q2c + 3.0 * q3c + 4.0 * q4c + 5.0 * q5c) * inv_dt;
+        q2[k] = q2c + (3.0 * q3c + 6.0 * q4c + 10.0 * q5c);
+        q3[k] = q3c + (4.0 * q4c + 10.0 * q5c);
+        q4[k] = q4c + 5.0 * q5c;
+        q5[k] = q5c;
+      }
+    }
+  }
+
+  // correct_rotations() then predict_rotations(), element by element.
+  static void correct_predict_rotations(std::size_t i0, std::size_t i1, double dt,
+                                        const double* __restrict t, const double* __restrict inv_i,
+                                        double* __restrict w, double* __restrict w1,
+                                        double* __restrict w2, double* __restrict w3,
+                                        double* __restrict w4) {
+    for (std::size_t i = i0; i < i1; ++i) {
+      const double s = dt * inv_i[i];
+      for (std::size_t c = 0; c < 3; ++c) {
+        const std::size_t k = 3 * i + c;
+        const double dw = t[k] * s - w1[k];
+        const double wc = w[k] + kAngular[0] * dw, w1c = w1[k] + dw, w2c = w2[k] + kAngular[2] * dw,
+                     w3c = w3[k] + kAngular[3] * dw, w4c = w4[k] + kAngular[4] * dw;
+        w[k] = wc + (w1c + w2c + w3c + w4c);
+        w1[k] = w1c + (2.0 * w2c + 3.0 * w3c + 4.0 * w4c);
+        w2[k] = w2c + (3.0 * w3c + 6.0 * w4c);
+        w3[k] = w3c + 4.0 * w4c;
+        w4[k] = w4c;
       }
     }
   }

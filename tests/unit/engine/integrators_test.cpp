@@ -1,6 +1,7 @@
 // The integrators' loops over components give the same bits as the textbook
 // schemes written per particle with Vec3 (here, as the reference), whatever
-// the ranges the step splits the particles into.
+// the ranges the step splits the particles into; so does Gear-6's corrector
+// and predictor in one pass.
 #include "demix/integrate/integrators.hpp"
 
 #include <gtest/gtest.h>
@@ -114,6 +115,18 @@ TEST(Gear6, RangeLoopsMatchTheTextbookSchemeBitForBit) {
   // And the comparison sees a difference.
   gear.predict(b, ParticleRange{3, 4});
   EXPECT_FALSE(same_bits(a, b));
+}
+
+TEST(Gear6, CorrectAndPredictInOnePassIsCorrectThenPredict) {
+  const double dt = 1.3e-5, inv_dt = 1.0 / dt;
+  const Gear6 gear(dt);
+  Particles a = random_particles(37), b = a;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    textbook_gear_correct(a, i, dt, inv_dt);
+    textbook_gear_predict(a, i, dt, inv_dt);
+  }
+  in_three_ranges(b, [&](Particles& p, ParticleRange r) { gear.correct_and_predict(p, r); });
+  EXPECT_TRUE(same_bits(a, b));
 }
 
 TEST(Verlet, RangeLoopsMatchTheTextbookSchemeBitForBit) {
