@@ -129,7 +129,12 @@ class Gear6 {
     }
   }
 
-  // correct_positions() then predict_positions(), element by element.
+  // correct_positions() then predict_positions(), element by element: the
+  // same expressions, written out again. Through shared helpers per
+  // component (by reference, or by value in a struct) the step was 11 % and
+  // 3 % slower (demix_bench_scale, 2026-12-22): the compiler then vectorised
+  // these loops less well. Gear6.CorrectAndPredictInOnePassIsCorrectThenPredict
+  // holds the two forms to the same bits.
   static void correct_predict_positions(std::size_t i0, std::size_t i1, double half_dt2, double dt,
                                         double inv_dt, const double* __restrict f,
                                         const double* __restrict inv_m, double* __restrict x,

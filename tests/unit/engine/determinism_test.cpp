@@ -46,6 +46,15 @@ std::uint64_t body_contacts(const Simulation& sim) {
   return count;
 }
 
+/// What a run ends with, into f.
+void end_of(const Simulation& sim, Final& f) {
+  f.csv = particle_csv(sim.particles());
+  f.pair_springs = sim.neighbors().pairs.spring;
+  f.wall_springs = sim.neighbors().walls.spring;
+  f.rebuilds = sim.neighbors().rebuilds();
+  f.stats = sim.last_forces();
+}
+
 /// The run with `threads_at(k)` threads for step k (the count may change
 /// between any two steps, as the runner's thread tuner does).
 template <class ThreadsAt>
@@ -62,11 +71,7 @@ Final run_with(const ThreadsAt& threads_at, const SimulationConfig& config) {
     f.body_contacts += body_contacts(sim);
   }
   omp_set_num_threads(saved);
-  f.csv = particle_csv(sim.particles());
-  f.pair_springs = sim.neighbors().pairs.spring;
-  f.wall_springs = sim.neighbors().walls.spring;
-  f.rebuilds = sim.neighbors().rebuilds();
-  f.stats = sim.last_forces();
+  end_of(sim, f);
   return f;
 }
 
@@ -149,11 +154,7 @@ Final run_in_runs(const std::vector<std::uint64_t>& runs, const SimulationConfig
     k += done.steps;
   }
   omp_set_num_threads(saved);
-  f.csv = particle_csv(sim.particles());
-  f.pair_springs = sim.neighbors().pairs.spring;
-  f.wall_springs = sim.neighbors().walls.spring;
-  f.rebuilds = sim.neighbors().rebuilds();
-  f.stats = sim.last_forces();
+  end_of(sim, f);
   return f;
 }
 
