@@ -557,7 +557,8 @@ ForceStats compute(const Law& law, Particles& p, NeighborSearch& nb, const WallS
   std::uint32_t* slot = ws.slot.data();
 
   const ParticleRecords records = records_for<Law>(ws, n);
-  const bool fill = !std::exchange(ws.records_current, false);
+  // Builds without the AVX-512 listing have no records to fill.
+  [[maybe_unused]] const bool fill = !std::exchange(ws.records_current, false);
   cost_blocks(nb, n, blocks, ws.row_split, ws.gather_split);
   ws.row_split.prepare(omp_get_max_threads());
   ws.gather_split.prepare(omp_get_max_threads());
