@@ -39,7 +39,7 @@ struct BodyMesh {
 struct MeshSource {
   std::string file;  ///< resolved path; empty: the body has no mesh
   double scale = 1.0;
-  Vec3 offset;                               ///< m
+  Vec3 offset;                                ///< m
   double smooth_angle = kDefaultSmoothAngle;  ///< rad (MeshOptions::smooth_angle)
 };
 
@@ -120,17 +120,31 @@ class WallSet {
   const BoundingBox& body_box(int b) const { return box_[std::size_t(b)]; }
 
   /// Closest point of element k to p at the current time.
+  ///
+  /// Every path returns a temporary (copy elision guaranteed): a named
+  /// result returned from some paths but not others was built on the stack
+  /// and then copied, and the copy's 64-byte load of the 8- and 16-byte
+  /// stores just made stalled on store-to-load forwarding (half the time
+  /// of the wall rows, measured with perf).
   WallHit closest(std::size_t k, const Vec3& p) const {
     const Element& e = elements_[k];
-    WallHit h;
-    if (e.body < 0) {
-      h.distance = dot(p - e.plane.point, e.plane.normal);
-      h.normal = e.plane.normal;
-      h.point = p - h.distance * h.normal;
-      return h;
-    }
+    if (e.body < 0) return closest_on_plane(e.plane, p);
     if (pose_[std::size_t(e.body)].rotated) return closest_rotated(e, p);
+    return closest_on_rectangle(e, p);
+  }
+
+ private:
+  static WallHit closest_on_plane(const Plane& plane, const Vec3& p) {
+    WallHit h;
+    h.distance = dot(p - plane.point, plane.normal);
+    h.normal = plane.normal;
+    h.point = p - h.distance * h.normal;
+    return h;
+  }
+  /// closest() of a rectangle of a body that does not rotate.
+  WallHit closest_on_rectangle(const Element& e, const Vec3& p) const {
     const ClosestPoint c = e.rect.closest(p, offset_[e.body]);
+    WallHit h;
     h.point = c.point;
     h.feature = c.feature;
     h.velocity = velocity_[e.body];
@@ -140,8 +154,6 @@ class WallSet {
     h.normal = h.distance > 0.0 ? d * (1.0 / h.distance) : e.rect.normal;
     return h;
   }
-
- private:
   /// closest() of a rectangle of a rotated body: p mapped into the body
   /// frame, the closest point mapped back, the velocity of that point.
   WallHit closest_rotated(const Element& e, const Vec3& p) const;
