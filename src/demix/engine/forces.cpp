@@ -386,6 +386,37 @@ void evaluate_walls(const Law& law, const Particles& p, std::size_t nw, double d
               b.wall_i.data(), b.wall.columns());
 }
 
+/// The sums of the rows of the n pair contacts listed (rows ascending, each
+/// row's force and torque zero before): the law's results added in list
+/// order, and their springs stored. Returns the largest overlap ratio (0 for
+/// none). add_to_rows' additions in the same order, but each row's sum is
+/// carried in registers and stored after every contact, never reloaded: a
+/// sum through memory waited for its last store at every contact (a
+/// store-to-load forwarding, a quarter of the loop's time), and a branch at
+/// each new row would be mispredicted about as often as rows change.
+[[gnu::noinline]] double add_pairs_to_rows(Particles& p, const ContactResults& r, std::size_t n,
+                                           const std::uint32_t* rows, const std::uint32_t* entries,
+                                           std::vector<Vec3>& springs) {
+  double max_rel = 0.0;
+  Vec3 f, t;
+  std::uint32_t row = n ? rows[0] : 0;
+  for (std::size_t q = 0; q < n; ++q) {
+    const std::uint32_t i = rows[q];
+    const bool same = i == row;
+    row = i;
+    // A new row starts from its zero, as p.force[i] += would.
+    f = same ? f : Vec3{};
+    t = same ? t : Vec3{};
+    f += r.force.load(q);
+    t -= r.arm_cross.load(q);
+    p.force[i] = f;
+    p.torque[i] = t;
+    springs[entries[q]] = r.spring.load(q);
+    max_rel = std::max(max_rel, r.overlap_ratio[q]);
+  }
+  return max_rel;
+}
+
 /// Adds the law's results for the n contacts listed to the sums of their
 /// rows, in list order, and stores their springs. Returns the largest
 /// overlap ratio (0 for none).
@@ -434,8 +465,9 @@ BlockStats sum_rows(const Law& law, Particles& p, NeighborSearch& nb, const Wall
   evaluate_walls(law, p, st.walls, dt, b);
   for (std::uint32_t i = i0; i < i1; ++i)
     p.force[i] = p.torque[i] = Vec3{};
-  st.max_rel = std::max(st.max_rel, add_to_rows(p, b.pair.columns().out, st.pairs, b.pair_i.data(),
-                                                b.pair_entry.data(), pl.spring));
+  st.max_rel =
+      std::max(st.max_rel, add_pairs_to_rows(p, b.pair.columns().out, st.pairs, b.pair_i.data(),
+                                             b.pair_entry.data(), pl.spring));
   st.max_rel = std::max(st.max_rel, add_to_rows(p, b.wall.columns().out, st.walls, b.wall_i.data(),
                                                 b.wall_entry.data(), wl.spring));
   return st;
