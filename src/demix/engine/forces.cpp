@@ -296,37 +296,67 @@ template <class Law>
 
 /// Lists the wall contacts of row i in b from row nw on (the dedupe rule of
 /// for_each_wall_entry decides), with their geometry and springs; clears the
-/// springs of the candidates that do not touch. Returns the new count. Apart
-/// from list_wall_contacts' loop, so that the rows without walls (most) cost
-/// a comparison.
-[[gnu::noinline]] std::size_t list_row_walls(const Particles& p, std::uint32_t i, WallList& wl,
+/// springs of the candidates that do not touch. From the row's entry
+/// `first` on (after its planes). Returns the new count.
+[[gnu::noinline]] std::size_t list_row_walls(const Particles& p, std::uint32_t i,
+                                             std::uint32_t first, WallList& wl,
                                              const WallSet& walls, Block& b, std::size_t nw) {
   const WallColumns& col = b.wall.columns();
-  for_each_wall_entry(p, i, wl, walls,
-                      [&](std::uint32_t k, const WallHit& hit, double h, bool accepted) {
-                        if (!accepted) {
-                          wl.spring[k] = Vec3{};
-                          return;
-                        }
-                        col.normal.store(nw, hit.normal);
-                        col.overlap[nw] = h;
-                        col.velocity.store(nw, hit.velocity);
-                        col.spring_in.store(nw, wl.spring[k]);
-                        b.wall_i[nw] = i, b.wall_entry[nw] = k;
-                        ++nw;
-                      });
+  for_each_wall_entry(
+      p, i, wl, walls,
+      [&](std::uint32_t k, const WallHit& hit, double h, bool accepted) {
+        if (!accepted) {
+          wl.spring[k] = Vec3{};
+          return;
+        }
+        col.normal.store(nw, hit.normal);
+        col.overlap[nw] = h;
+        col.velocity.store(nw, hit.velocity);
+        col.spring_in.store(nw, wl.spring[k]);
+        b.wall_i[nw] = i, b.wall_entry[nw] = k;
+        ++nw;
+      },
+      first);
   if (wl.mesh_start[i] != wl.mesh_start[i + 1]) nw = list_row_meshes(p, i, wl, walls, b, nw);
   return nw;
 }
 
 /// The wall contacts of rows [i0, i1), listed in b. Returns the count.
+///
+/// A row's planes come first (elements below WallSet::plane_count(), each a
+/// group of its own, at rest): they are listed here, the contact test of
+/// WallSet::closest() and for_each_wall_entry in line, and the row goes to
+/// list_row_walls only for what follows them (rectangles, meshes). Most
+/// rows have no entries, and most of the others planes only.
 [[gnu::noinline]] std::size_t list_wall_contacts(const Particles& p, WallList& wl,
                                                  const WallSet& walls, std::uint32_t i0,
                                                  std::uint32_t i1, Block& b) {
   b.reserve_walls(wl.row_start[i1] - wl.row_start[i0]);
+  const WallColumns& col = b.wall.columns();
+  const std::uint32_t planes = std::uint32_t(walls.plane_count());
   std::size_t nw = 0;
-  for (std::uint32_t i = i0; i < i1; ++i)
-    if (wl.row_start[i] != wl.row_start[i + 1]) nw = list_row_walls(p, i, wl, walls, b, nw);
+  for (std::uint32_t i = i0; i < i1; ++i) {
+    std::uint32_t e = wl.row_start[i];
+    const std::uint32_t end = wl.row_start[i + 1];
+    if (e == end) continue;
+    const Vec3 xi = p.x[i];
+    const double ri = p.radius[i];
+    for (; e < end && wl.element[e] < planes; ++e) {
+      const Plane& plane = walls.element(wl.element[e]).plane;
+      const double h = ri - dot(xi - plane.point, plane.normal);
+      if (!(h > 0.0)) {
+        wl.spring[e] = Vec3{};
+        continue;
+      }
+      col.normal.store(nw, plane.normal);
+      col.overlap[nw] = h;
+      col.velocity.store(nw, Vec3{});
+      col.spring_in.store(nw, wl.spring[e]);
+      b.wall_i[nw] = i, b.wall_entry[nw] = e;
+      ++nw;
+    }
+    if (e != end) nw = list_row_walls(p, i, e, wl, walls, b, nw);
+  }
   return nw;
 }
 

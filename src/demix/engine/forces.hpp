@@ -42,9 +42,11 @@ inline std::uint32_t wall_elements_end(std::uint32_t i, const WallList& wl, cons
 /// if it is the group's deepest and the group has no face contact: a sphere on
 /// the convex corner of a body is pushed once, not once per rectangle that
 /// shares the edge.
+///
+/// From entry `first` of the row on if given (the start of a group).
 template <class Visit>
 void for_each_wall_entry(const Particles& p, std::uint32_t i, const WallList& wl,
-                         const WallSet& walls, Visit&& visit) {
+                         const WallSet& walls, Visit&& visit, std::uint32_t first = ~0u) {
   const double ri = p.radius[i];
   const Vec3 xi = p.x[i];
   const std::uint32_t end = wall_elements_end(i, wl, walls);
@@ -58,7 +60,7 @@ void for_each_wall_entry(const Particles& p, std::uint32_t i, const WallList& wl
     HitBuffer() {}
     WallHit at[kBuffer];
   } hits;
-  for (std::uint32_t e = wl.row_start[i]; e < end;) {
+  for (std::uint32_t e = first == ~0u ? wl.row_start[i] : first; e < end;) {
     const int group = walls.element(wl.element[e]).group;
     std::uint32_t g_end = e + 1;
     while (g_end < end && walls.element(wl.element[g_end]).group == group)
