@@ -59,31 +59,45 @@ class Gear6 {
   /// operations in the same order, so the same bits, with each value loaded
   /// and stored once (the step that predicts the next, Simulation::advance).
   void correct_and_predict(Particles& p, ParticleRange r) const {
-    correct_predict_positions(r.begin, r.end, 0.5 * dt_ * dt_, dt_, inv_dt_, components(p.force),
-                              p.inv_mass.data(), components(p.x), components(p.v),
-                              components(p.x_deriv[0]), components(p.x_deriv[1]),
-                              components(p.x_deriv[2]), components(p.x_deriv[3]));
-    correct_predict_rotations(r.begin, r.end, dt_, components(p.torque), p.inv_inertia.data(),
-                              components(p.w), components(p.w_deriv[0]), components(p.w_deriv[1]),
-                              components(p.w_deriv[2]), components(p.w_deriv[3]));
+    for_component_chunks(r, 0.5 * dt_ * dt_, p.inv_mass.data(),
+                         [&](std::size_t k0, std::size_t k1, const double* s) {
+                           correct_predict_positions(
+                               k0, k1, s, dt_, inv_dt_, components(p.force), components(p.x),
+                               components(p.v), components(p.x_deriv[0]), components(p.x_deriv[1]),
+                               components(p.x_deriv[2]), components(p.x_deriv[3]));
+                         });
+    for_component_chunks(
+        r, dt_, p.inv_inertia.data(), [&](std::size_t k0, std::size_t k1, const double* s) {
+          correct_predict_rotations(k0, k1, s, components(p.torque), components(p.w),
+                                    components(p.w_deriv[0]), components(p.w_deriv[1]),
+                                    components(p.w_deriv[2]), components(p.w_deriv[3]));
+        });
   }
 
   /// Corrects with the force and torque evaluated at the predicted state.
   void correct(Particles& p, ParticleRange r) const {
-    correct_positions(r.begin, r.end, 0.5 * dt_ * dt_, inv_dt_, components(p.force),
-                      p.inv_mass.data(), components(p.x), components(p.v), components(p.x_deriv[0]),
-                      components(p.x_deriv[1]), components(p.x_deriv[2]), components(p.x_deriv[3]));
-    correct_rotations(r.begin, r.end, dt_, components(p.torque), p.inv_inertia.data(),
-                      components(p.w), components(p.w_deriv[0]), components(p.w_deriv[1]),
-                      components(p.w_deriv[2]), components(p.w_deriv[3]));
+    for_component_chunks(r, 0.5 * dt_ * dt_, p.inv_mass.data(),
+                         [&](std::size_t k0, std::size_t k1, const double* s) {
+                           correct_positions(k0, k1, s, inv_dt_, components(p.force),
+                                             components(p.x), components(p.v),
+                                             components(p.x_deriv[0]), components(p.x_deriv[1]),
+                                             components(p.x_deriv[2]), components(p.x_deriv[3]));
+                         });
+    for_component_chunks(r, dt_, p.inv_inertia.data(),
+                         [&](std::size_t k0, std::size_t k1, const double* s) {
+                           correct_rotations(k0, k1, s, components(p.torque), components(p.w),
+                                             components(p.w_deriv[0]), components(p.w_deriv[1]),
+                                             components(p.w_deriv[2]), components(p.w_deriv[3]));
+                         });
   }
 
  private:
   double dt_, inv_dt_;  ///< s, 1/s
 
-  // The loops over the components k of the particles (k = 3 i + c).
-  // Parameters, not locals, carry the __restrict: that is what lets the
-  // compiler vectorise without alias checks.
+  // The loops over the components k of the particles (k = 3 i + c); s is
+  // for_component_chunks' factor from k0 on. Parameters, not locals, carry the
+  // __restrict: that is what lets the compiler vectorise without alias
+  // checks.
   static void predict_positions(std::size_t k0, std::size_t k1, double dt, double inv_dt,
                                 double* __restrict x, double* __restrict v, double* __restrict q2,
                                 double* __restrict q3, double* __restrict q4,
@@ -109,23 +123,18 @@ class Gear6 {
     }
   }
 
-  static void correct_positions(std::size_t i0, std::size_t i1, double half_dt2, double inv_dt,
-                                const double* __restrict f, const double* __restrict inv_m,
-                                double* __restrict x, double* __restrict v, double* __restrict q2,
-                                double* __restrict q3, double* __restrict q4,
-                                double* __restrict q5) {
-    for (std::size_t i = i0; i < i1; ++i) {
-      const double s = half_dt2 * inv_m[i];
-      for (std::size_t c = 0; c < 3; ++c) {
-        const std::size_t k = 3 * i + c;
-        const double dq = f[k] * s - q2[k];
-        x[k] += kPosition[0] * dq;
-        v[k] += (kPosition[1] * inv_dt) * dq;
-        q2[k] += dq;
-        q3[k] += kPosition[3] * dq;
-        q4[k] += kPosition[4] * dq;
-        q5[k] += kPosition[5] * dq;
-      }
+  static void correct_positions(std::size_t k0, std::size_t k1, const double* __restrict s,
+                                double inv_dt, const double* __restrict f, double* __restrict x,
+                                double* __restrict v, double* __restrict q2, double* __restrict q3,
+                                double* __restrict q4, double* __restrict q5) {
+    for (std::size_t k = k0; k < k1; ++k) {
+      const double dq = f[k] * s[k - k0] - q2[k];
+      x[k] += kPosition[0] * dq;
+      v[k] += (kPosition[1] * inv_dt) * dq;
+      q2[k] += dq;
+      q3[k] += kPosition[3] * dq;
+      q4[k] += kPosition[4] * dq;
+      q5[k] += kPosition[5] * dq;
     }
   }
 
@@ -135,68 +144,54 @@ class Gear6 {
   // 3 % slower (demix_bench_scale, 2026-12-22): the compiler then vectorised
   // these loops less well. Gear6.CorrectAndPredictInOnePassIsCorrectThenPredict
   // holds the two forms to the same bits.
-  static void correct_predict_positions(std::size_t i0, std::size_t i1, double half_dt2, double dt,
-                                        double inv_dt, const double* __restrict f,
-                                        const double* __restrict inv_m, double* __restrict x,
-                                        double* __restrict v, double* __restrict q2,
-                                        double* __restrict q3, double* __restrict q4,
-                                        double* __restrict q5) {
-    for (std::size_t i = i0; i < i1; ++i) {
-      const double s = half_dt2 * inv_m[i];
-      for (std::size_t c = 0; c < 3; ++c) {
-        const std::size_t k = 3 * i + c;
-        const double dq = f[k] * s - q2[k];
-        const double xc = x[k] + kPosition[0] * dq, vc = v[k] + (kPosition[1] * inv_dt) * dq,
-                     q2c = q2[k] + dq, q3c = q3[k] + kPosition[3] * dq,
-                     q4c = q4[k] + kPosition[4] * dq, q5c = q5[k] + kPosition[5] * dq;
-        const double q1 = vc * dt;
-        x[k] = xc + (q1 + q2c + q3c + q4c + q5c);
-        v[k] = (q1 + 2.0 * q2c + 3.0 * q3c + 4.0 * q4c + 5.0 * q5c) * inv_dt;
-        q2[k] = q2c + (3.0 * q3c + 6.0 * q4c + 10.0 * q5c);
-        q3[k] = q3c + (4.0 * q4c + 10.0 * q5c);
-        q4[k] = q4c + 5.0 * q5c;
-        q5[k] = q5c;
-      }
+  static void correct_predict_positions(std::size_t k0, std::size_t k1, const double* __restrict s,
+                                        double dt, double inv_dt, const double* __restrict f,
+                                        double* __restrict x, double* __restrict v,
+                                        double* __restrict q2, double* __restrict q3,
+                                        double* __restrict q4, double* __restrict q5) {
+    for (std::size_t k = k0; k < k1; ++k) {
+      const double dq = f[k] * s[k - k0] - q2[k];
+      const double xc = x[k] + kPosition[0] * dq, vc = v[k] + (kPosition[1] * inv_dt) * dq,
+                   q2c = q2[k] + dq, q3c = q3[k] + kPosition[3] * dq,
+                   q4c = q4[k] + kPosition[4] * dq, q5c = q5[k] + kPosition[5] * dq;
+      const double q1 = vc * dt;
+      x[k] = xc + (q1 + q2c + q3c + q4c + q5c);
+      v[k] = (q1 + 2.0 * q2c + 3.0 * q3c + 4.0 * q4c + 5.0 * q5c) * inv_dt;
+      q2[k] = q2c + (3.0 * q3c + 6.0 * q4c + 10.0 * q5c);
+      q3[k] = q3c + (4.0 * q4c + 10.0 * q5c);
+      q4[k] = q4c + 5.0 * q5c;
+      q5[k] = q5c;
     }
   }
 
   // correct_rotations() then predict_rotations(), element by element.
-  static void correct_predict_rotations(std::size_t i0, std::size_t i1, double dt,
-                                        const double* __restrict t, const double* __restrict inv_i,
-                                        double* __restrict w, double* __restrict w1,
-                                        double* __restrict w2, double* __restrict w3,
-                                        double* __restrict w4) {
-    for (std::size_t i = i0; i < i1; ++i) {
-      const double s = dt * inv_i[i];
-      for (std::size_t c = 0; c < 3; ++c) {
-        const std::size_t k = 3 * i + c;
-        const double dw = t[k] * s - w1[k];
-        const double wc = w[k] + kAngular[0] * dw, w1c = w1[k] + dw, w2c = w2[k] + kAngular[2] * dw,
-                     w3c = w3[k] + kAngular[3] * dw, w4c = w4[k] + kAngular[4] * dw;
-        w[k] = wc + (w1c + w2c + w3c + w4c);
-        w1[k] = w1c + (2.0 * w2c + 3.0 * w3c + 4.0 * w4c);
-        w2[k] = w2c + (3.0 * w3c + 6.0 * w4c);
-        w3[k] = w3c + 4.0 * w4c;
-        w4[k] = w4c;
-      }
+  static void correct_predict_rotations(std::size_t k0, std::size_t k1, const double* __restrict s,
+                                        const double* __restrict t, double* __restrict w,
+                                        double* __restrict w1, double* __restrict w2,
+                                        double* __restrict w3, double* __restrict w4) {
+    for (std::size_t k = k0; k < k1; ++k) {
+      const double dw = t[k] * s[k - k0] - w1[k];
+      const double wc = w[k] + kAngular[0] * dw, w1c = w1[k] + dw, w2c = w2[k] + kAngular[2] * dw,
+                   w3c = w3[k] + kAngular[3] * dw, w4c = w4[k] + kAngular[4] * dw;
+      w[k] = wc + (w1c + w2c + w3c + w4c);
+      w1[k] = w1c + (2.0 * w2c + 3.0 * w3c + 4.0 * w4c);
+      w2[k] = w2c + (3.0 * w3c + 6.0 * w4c);
+      w3[k] = w3c + 4.0 * w4c;
+      w4[k] = w4c;
     }
   }
 
-  static void correct_rotations(std::size_t i0, std::size_t i1, double dt,
-                                const double* __restrict t, const double* __restrict inv_i,
-                                double* __restrict w, double* __restrict w1, double* __restrict w2,
-                                double* __restrict w3, double* __restrict w4) {
-    for (std::size_t i = i0; i < i1; ++i) {
-      const double s = dt * inv_i[i];
-      for (std::size_t c = 0; c < 3; ++c) {
-        const std::size_t k = 3 * i + c;
-        const double dw = t[k] * s - w1[k];
-        w[k] += kAngular[0] * dw;
-        w1[k] += dw;
-        w2[k] += kAngular[2] * dw;
-        w3[k] += kAngular[3] * dw;
-        w4[k] += kAngular[4] * dw;
-      }
+  static void correct_rotations(std::size_t k0, std::size_t k1, const double* __restrict s,
+                                const double* __restrict t, double* __restrict w,
+                                double* __restrict w1, double* __restrict w2, double* __restrict w3,
+                                double* __restrict w4) {
+    for (std::size_t k = k0; k < k1; ++k) {
+      const double dw = t[k] * s[k - k0] - w1[k];
+      w[k] += kAngular[0] * dw;
+      w1[k] += dw;
+      w2[k] += kAngular[2] * dw;
+      w3[k] += kAngular[3] * dw;
+      w4[k] += kAngular[4] * dw;
     }
   }
 };

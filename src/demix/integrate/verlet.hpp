@@ -39,13 +39,16 @@ class Verlet {
   double dt_;  ///< s
 
   // Loops over the components k = 3 i + c of the particles of r.
-  static void kick(ParticleRange r, double half_dt, const double* __restrict f,
-                   const double* __restrict inv_m, double* __restrict v) {
-    for (std::size_t i = r.begin; i < r.end; ++i) {
-      const double s = half_dt * inv_m[i];
-      for (std::size_t c = 0; c < 3; ++c)
-        v[3 * i + c] += f[3 * i + c] * s;
-    }
+  static void kick(ParticleRange r, double half_dt, const double* f, const double* inv_m,
+                   double* v) {
+    for_component_chunks(r, half_dt, inv_m, [&](std::size_t k0, std::size_t k1, const double* s) {
+      kick_components(k0, k1, s, f, v);
+    });
+  }
+  static void kick_components(std::size_t k0, std::size_t k1, const double* __restrict s,
+                              const double* __restrict f, double* __restrict v) {
+    for (std::size_t k = k0; k < k1; ++k)
+      v[k] += f[k] * s[k - k0];
   }
   static void drift(ParticleRange r, double dt, const double* __restrict v, double* __restrict x) {
     for (std::size_t k = 3 * r.begin; k < 3 * r.end; ++k)
