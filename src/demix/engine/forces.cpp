@@ -112,9 +112,9 @@ std::size_t detail::list_touching_pairs_avx512(PairList& pl, const std::uint32_t
   const __m256i zero_slots = _mm256_set1_epi32(int(zero_slot));
   const __m512d zero = _mm512_setzero_pd();
   std::size_t nc = 0;
-  for (std::uint32_t e = e0; e < e1; e += 8) {
-    const std::uint32_t left = e1 - e;
-    const __mmask8 m = left >= 8 ? __mmask8(0xff) : __mmask8((1u << left) - 1u);
+  // Entries e .. e+7 (lanes m): inlined twice, for the whole runs of eight
+  // (m a constant: the lanes' tests fold away) and for the last.
+  const auto run = [&](std::uint32_t e, __mmask8 m) __attribute__((always_inline)) {
     const __m256i jv = _mm256_maskz_loadu_epi32(m, pl.partner.data() + e);
     const __m256i iv = _mm256_maskz_loadu_epi32(m, rows + e);
     __m512d xi, yi, zi, ri, xj, yj, zj, rj;
@@ -153,7 +153,11 @@ std::size_t detail::list_touching_pairs_avx512(PairList& pl, const std::uint32_t
     keep(col.radius_i, ri), keep(col.radius_j, rj);
     keep(col.spring_in.x, vx), keep(col.spring_in.y, vy), keep(col.spring_in.z, vz);
     nc += std::size_t(__builtin_popcount(t));
-  }
+  };
+  std::uint32_t e = e0;
+  for (; e + 8 <= e1; e += 8)
+    run(e, 0xff);
+  if (e < e1) run(e, __mmask8((1u << (e1 - e)) - 1u));
   return nc;
 }
 #endif
