@@ -9,6 +9,7 @@
 #include <type_traits>
 #include <utility>
 
+#include "demix/core/team.hpp"
 #include "demix/engine/detail/force_kernels.hpp"
 #include "demix/engine/flush_denormals.hpp"
 #include "demix/integrate/integrators.hpp"
@@ -629,10 +630,11 @@ ForceStats compute(const Law& law, Particles& p, NeighborSearch& nb, const WallS
   ws.row_split.prepare(omp_get_max_threads());
   ws.gather_split.prepare(omp_get_max_threads());
 
-#pragma omp parallel reduction(+ : pair_contacts, wall_contacts) reduction(max : max_rel, next_d2)
-  {
+  // One thread's part of the pass; the sums and maxima its own (a
+  // reduction's copies in a team).
+  const auto pass = [&](int thread, int threads, std::uint64_t& pairs_seen,
+                        std::uint64_t& walls_seen, double& deepest, double& moved2) {
     const FlushDenormals ftz;
-    const int thread = omp_get_thread_num(), threads = omp_get_num_threads();
     Block& b = ws.block(thread);
 #if DEMIX_AVX512_LISTING
     // The records the listing and the kernel load, complete before any
@@ -651,14 +653,14 @@ ForceStats compute(const Law& law, Particles& p, NeighborSearch& nb, const WallS
       i1 = block_end(i0, rows_end);
       const BlockStats st =
           sum_rows(law, p, nb, walls, dt, b, reactions, slot, ws.counted_rows, records, i0, i1);
-      pair_contacts += st.counted_pairs;
-      wall_contacts += st.walls;
-      max_rel = std::max(max_rel, st.max_rel);
+      pairs_seen += st.counted_pairs;
+      walls_seen += st.walls;
+      deepest = std::max(deepest, st.max_rel);
     }
     ws.row_split.timed(thread, seconds_since(rows_start));
     // Every thread decides alike, from every thread's deepest overlap, whether
     // to predict the next step (a NaN does not pass).
-    b.max_relative_overlap = max_rel;
+    b.max_relative_overlap = deepest;
 #pragma omp barrier
     bool predict = false;
     if constexpr (Predicts<C>) {
@@ -679,11 +681,18 @@ ForceStats compute(const Law& law, Particles& p, NeighborSearch& nb, const WallS
       gather_reactions(p, nb.pairs, reactions, slot, gravity, j0, j1);
       correct_block(corrector, p, ParticleRange{j0, j1}, predict);
       if (predict) {
-        next_d2 = std::max(next_d2, nb.max_displacement2(p, j0, j1));
+        moved2 = std::max(moved2, nb.max_displacement2(p, j0, j1));
         if (records.place) detail::fill_records(p, records, j0, j1);
       }
     }
     ws.gather_split.timed(thread, seconds_since(gathers_start));
+  };
+  if (alone()) {
+    pass(0, 1, pair_contacts, wall_contacts, max_rel, next_d2);
+  } else {
+#pragma omp parallel reduction(+ : pair_contacts, wall_contacts) reduction(max : max_rel, next_d2)
+    pass(omp_get_thread_num(), omp_get_num_threads(), pair_contacts, wall_contacts, max_rel,
+         next_d2);
   }
   ws.row_split.learn();
   ws.gather_split.learn();

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <utility>
 
+#include "demix/core/team.hpp"
 #include "demix/engine/detail/force_kernels.hpp"
 #include "demix/engine/flush_denormals.hpp"
 
@@ -119,18 +120,23 @@ double Simulation::predict(const I& integrator) {
       domain_ ? ParticleRecords{} : force_records(config_.law, workspace_, n);
   // One synchronisation: the loop's own barrier is left out (nowait), the
   // region's end waits for every thread and combines the reduction.
-#pragma omp parallel reduction(max : max_d2)
-  {
+  const auto pass = [&](double& d2) {
     const FlushDenormals ftz;
 #pragma omp for schedule(static) nowait
     for (std::size_t c = 0; c < chunks; ++c) {
       const std::size_t b = c * kChunk, e = std::min(n, b + kChunk);
       integrator.predict(particles_, ParticleRange{b, e});
-      max_d2 = std::max(max_d2, neighbors_.max_displacement2(
-                                    particles_, b, e, domain_ ? domain_->owned().data() : nullptr));
+      d2 = std::max(d2, neighbors_.max_displacement2(particles_, b, e,
+                                                     domain_ ? domain_->owned().data() : nullptr));
       if (records.place)
         detail::fill_records(particles_, records, std::uint32_t(b), std::uint32_t(e));
     }
+  };
+  if (alone()) {
+    pass(max_d2);
+  } else {
+#pragma omp parallel reduction(max : max_d2)
+    pass(max_d2);
   }
   workspace_.records_current = records.place != nullptr;
   return std::sqrt(max_d2);
