@@ -41,7 +41,7 @@ class ThreadTuner {
     double margin = 0.05;         ///< a probe must be this much faster (relative) to win
     double drop = 0.35;           ///< re-probe when the rate falls this much below the best's
     std::uint64_t min_steps = 4;  ///< a window counts only with this many steps
-    double early_window = 0.02;   ///< wall s after which a clearly losing probe ends
+    double early_window = 0.005;  ///< wall s after which a clearly losing probe ends
     double give_up = 0.5;         ///< "clearly losing": below this fraction of the best rate
   };
 
