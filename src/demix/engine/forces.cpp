@@ -426,9 +426,9 @@ void evaluate_walls(const Law& law, const Particles& p, std::size_t nw, double d
 /// order, and their springs stored. Returns the largest overlap ratio (0 for
 /// none). add_to_rows' additions in the same order, but each row's sum is
 /// carried in registers and stored after every contact, never reloaded: a
-/// sum through memory waited for its last store at every contact (a
-/// store-to-load forwarding, a quarter of the loop's time), and a branch at
-/// each new row would be mispredicted about as often as rows change.
+/// sum through memory waited for its own last store at every contact (a
+/// store-to-load forwarding; `perf annotate` put a quarter of the loop's
+/// samples on that addition).
 [[gnu::noinline]] double add_pairs_to_rows(Particles& p, const ContactResults& r, std::size_t n,
                                            const std::uint32_t* rows, const std::uint32_t* entries,
                                            std::vector<Vec3>& springs) {
