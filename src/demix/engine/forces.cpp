@@ -256,6 +256,20 @@ template <class Law>
   }
 }
 
+/// Row nw of b's wall contacts: row i's entry k, touching, with the
+/// geometry the law reads and the spring the step starts from.
+[[gnu::always_inline]] inline void keep_wall_contact(const WallColumns& col, Block& b,
+                                                     std::size_t nw, std::uint32_t i,
+                                                     std::uint32_t k, const Vec3& normal,
+                                                     double overlap, const Vec3& velocity,
+                                                     const Vec3& spring) {
+  col.normal.store(nw, normal);
+  col.overlap[nw] = overlap;
+  col.velocity.store(nw, velocity);
+  col.spring_in.store(nw, spring);
+  b.wall_i[nw] = i, b.wall_entry[nw] = k;
+}
+
 /// The mesh contacts of row i, listed in b from row nw on, as
 /// list_row_walls lists the others. Returns the new count.
 ///
@@ -282,12 +296,7 @@ template <class Law>
           return;
         }
         if (!has_spring) s.recipients.push_back(std::uint32_t(nw));
-        col.normal.store(nw, c.normal);
-        col.overlap[nw] = c.overlap;
-        col.velocity.store(nw, c.velocity);
-        col.spring_in.store(nw, wl.spring[k]);
-        b.wall_i[nw] = i, b.wall_entry[nw] = k;
-        ++nw;
+        keep_wall_contact(col, b, nw++, i, k, c.normal, c.overlap, c.velocity, wl.spring[k]);
       },
       [&] {
         for (std::size_t q = 0; q < s.donors.size(); ++q) {
@@ -314,12 +323,7 @@ template <class Law>
           wl.spring[k] = Vec3{};
           return;
         }
-        col.normal.store(nw, hit.normal);
-        col.overlap[nw] = h;
-        col.velocity.store(nw, hit.velocity);
-        col.spring_in.store(nw, wl.spring[k]);
-        b.wall_i[nw] = i, b.wall_entry[nw] = k;
-        ++nw;
+        keep_wall_contact(col, b, nw++, i, k, hit.normal, h, hit.velocity, wl.spring[k]);
       },
       first);
   if (wl.mesh_start[i] != wl.mesh_start[i + 1]) nw = list_row_meshes(p, i, wl, walls, b, nw);
@@ -353,12 +357,7 @@ template <class Law>
         wl.spring[e] = Vec3{};
         continue;
       }
-      col.normal.store(nw, plane.normal);
-      col.overlap[nw] = h;
-      col.velocity.store(nw, Vec3{});
-      col.spring_in.store(nw, wl.spring[e]);
-      b.wall_i[nw] = i, b.wall_entry[nw] = e;
-      ++nw;
+      keep_wall_contact(col, b, nw++, i, e, plane.normal, h, Vec3{}, wl.spring[e]);
     }
     if (e != end) nw = list_row_walls(p, i, e, wl, walls, b, nw);
   }
@@ -424,7 +423,7 @@ void evaluate_walls(const Law& law, const Particles& p, std::size_t nw, double d
 /// The sums of the rows of the n pair contacts listed (rows ascending, each
 /// row's force and torque zero before): the law's results added in list
 /// order, and their springs stored. Returns the largest overlap ratio (0 for
-/// none). add_to_rows' additions in the same order, but each row's sum is
+/// none). add_walls_to_rows' additions in the same order, but each row's sum is
 /// carried in registers and stored after every contact, never reloaded: a
 /// sum through memory waited for its own last store at every contact (a
 /// store-to-load forwarding; `perf annotate` put a quarter of the loop's
@@ -452,11 +451,14 @@ void evaluate_walls(const Law& law, const Particles& p, std::size_t nw, double d
   return max_rel;
 }
 
-/// Adds the law's results for the n contacts listed to the sums of their
-/// rows, in list order, and stores their springs. Returns the largest
-/// overlap ratio (0 for none).
-double add_to_rows(Particles& p, const ContactResults& r, std::size_t n, const std::uint32_t* rows,
-                   const std::uint32_t* entries, std::vector<Vec3>& springs) {
+/// Adds the law's results for the n wall contacts listed to the sums of
+/// their rows, in list order, and stores their springs. Returns the largest
+/// overlap ratio (0 for none). Through memory: a row's sum starts from what
+/// add_pairs_to_rows left in p.force and p.torque, and most rows have one
+/// wall contact or none.
+double add_walls_to_rows(Particles& p, const ContactResults& r, std::size_t n,
+                         const std::uint32_t* rows, const std::uint32_t* entries,
+                         std::vector<Vec3>& springs) {
   double max_rel = 0.0;
   for (std::size_t q = 0; q < n; ++q) {
     const std::uint32_t i = rows[q];
@@ -503,8 +505,9 @@ BlockStats sum_rows(const Law& law, Particles& p, NeighborSearch& nb, const Wall
   st.max_rel =
       std::max(st.max_rel, add_pairs_to_rows(p, b.pair.columns().out, st.pairs, b.pair_i.data(),
                                              b.pair_entry.data(), pl.spring));
-  st.max_rel = std::max(st.max_rel, add_to_rows(p, b.wall.columns().out, st.walls, b.wall_i.data(),
-                                                b.wall_entry.data(), wl.spring));
+  st.max_rel =
+      std::max(st.max_rel, add_walls_to_rows(p, b.wall.columns().out, st.walls, b.wall_i.data(),
+                                             b.wall_entry.data(), wl.spring));
   return st;
 }
 
