@@ -295,10 +295,11 @@ void Run::advance(PhasePlan& plan) {
 /// to the next step of the end test's or an observer's schedule, the
 /// phase's end, at most kMaxRun and about kRunParticleSteps particle-steps
 /// (a stop request and the progress display wait for a run's end), one
-/// while the thread tuner probes (it times the steps).
+/// while a thread tuner's probe that may end early runs (it times each
+/// step: ThreadTuner::wants_every_step).
 std::uint64_t Run::run_length(const PhasePlan& plan, std::uint64_t step) const {
   constexpr std::uint64_t kMaxRun = 16, kRunParticleSteps = std::uint64_t(1) << 20;
-  if (tuner_ && tuner_->probing()) return 1;
+  if (tuner_ && tuner_->wants_every_step()) return 1;
   std::uint64_t next = std::min(plan.max_steps, plan.end_test.next_from(step + 1));
   for (const Observer& o : plan.observers)
     next = std::min(next, o.when.next_from(step + 1));

@@ -52,9 +52,13 @@ class ThreadTuner {
 
   /// The thread count to use for the next steps.
   int threads() const { return current_; }
-  /// A probe is measuring: it wants to be asked after every step (a losing
-  /// probe ends after early_window).
-  bool probing() const { return mode_ == Mode::kProbe; }
+  /// A probe that may end early is measuring: it wants to be asked after
+  /// every step (one below `give_up` of a rate measured at another count
+  /// ends after early_window). Not while the first window measures one
+  /// thread: there is nothing yet to lose against, and steps taken in runs
+  /// are faster (the runner's runs predict each next step in the force
+  /// pass, Simulation::advance).
+  bool wants_every_step() const { return mode_ == Mode::kProbe && best_other_rate() > 0.0; }
 
   /// Called after steps (any number of them) with the total number of steps
   /// done and the wall clock (s, any origin, non-decreasing). Returns the

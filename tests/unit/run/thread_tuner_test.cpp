@@ -104,6 +104,30 @@ TEST(ThreadTuner, EqualRatesDoNotFlap) {
   EXPECT_EQ(tuner.threads(), 2);
 }
 
+// Only a probe that can lose wants every step: not the first window, which
+// measures one thread with no rate yet to lose against (its steps may go in
+// runs, which are faster), but the probe of two threads after it, and not
+// the exploitation that follows.
+TEST(ThreadTuner, OnlyAProbeThatCanLoseWantsEveryStep) {
+  ThreadTuner::Options o;
+  ThreadTuner tuner(2, o);
+  std::uint64_t steps = 0;
+  double wall = 0.0;
+  tuner.update(steps, wall);  // the run's start
+  for (; tuner.threads() == 1 && wall < 1.0; wall += 1e-3) {
+    EXPECT_FALSE(tuner.wants_every_step()) << "the first window, at " << wall << " s";
+    tuner.update(steps += 10, wall + 1e-3);
+  }
+  ASSERT_EQ(tuner.threads(), 2) << "the first window ends after " << o.window << " s";
+  EXPECT_GE(wall, o.window);
+  EXPECT_TRUE(tuner.wants_every_step()) << "two threads probed against one's rate";
+  for (int k = 0; k < 1000 && tuner.wants_every_step(); ++k)
+    tuner.update(steps += 1, wall += 1e-3);  // two threads 10x slower: a losing probe
+  EXPECT_EQ(tuner.threads(), 1);
+  EXPECT_FALSE(tuner.wants_every_step()) << "exploiting one thread";
+  EXPECT_LT(wall, o.window + 2 * o.early_window + 0.01) << "the losing probe ended early";
+}
+
 // One core: nothing to choose.
 TEST(ThreadTuner, OneThreadIsFixed) {
   ThreadTuner tuner(1);
