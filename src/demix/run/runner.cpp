@@ -207,8 +207,11 @@ Run::Run(const Scenario& sc, const RunOptions& opt, Prepared prepared)
   for (double t : sc.output.snapshots)
     snapshots_.emplace_back(std::uint64_t(std::llround(t / d_.dt)), t);
   std::sort(snapshots_.begin(), snapshots_.end());
-  if (opt.threads == 0 && std::getenv("OMP_NUM_THREADS") == nullptr && max_threads_ > 1)
+  if (opt.threads == 0 && std::getenv("OMP_NUM_THREADS") == nullptr && max_threads_ > 1) {
     tuner_.emplace(max_threads_);
+    // The tuner's first window is one thread's, from the first step on.
+    omp_set_num_threads(threads_now_ = tuner_->threads());
+  }
   steps_at_.assign(std::size_t(max_threads_), 0);
 }
 
