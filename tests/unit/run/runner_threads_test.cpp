@@ -3,7 +3,6 @@
 // shorter than that window takes no step on more threads: on a busy
 // machine, a first run of steps on two threads costs a time slice per step
 // (bench/run-loaded).
-#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <omp.h>
 
