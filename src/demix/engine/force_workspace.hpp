@@ -211,6 +211,10 @@ struct ParticleRecords {
   double* place = nullptr;   ///< 4 doubles per particle: x, y, z (m), radius (m)
   double* motion = nullptr;  ///< 8 doubles per particle: v (m/s), w (rad/s), mass (kg), 0;
                              ///< null where no kernel reads them (fill_records skips them)
+  /// The AVX-512 listing prefetches the partners' records this many entries
+  /// ahead; 0 where they stay in cache from step to step, and the prefetches
+  /// would only cost instructions (records_for() in forces.cpp).
+  std::uint32_t prefetch_ahead = 0;
 };
 
 /// Scratch of the force pass, kept from step to step so that the step loop

@@ -93,10 +93,16 @@ namespace {
 }  // namespace
 
 std::size_t detail::list_touching_pairs_avx512(PairList& pl, const std::uint32_t* rows,
-                                               const double* place, std::uint32_t i0,
+                                               const ParticleRecords& records, std::uint32_t i0,
                                                std::uint32_t i1, Block& b, std::uint32_t* slot,
                                                std::uint32_t zero_slot) {
   const std::uint32_t e0 = pl.row_start[i0], e1 = pl.row_start[i1];
+  const double* place = records.place;
+  const std::uint32_t ahead = records.prefetch_ahead;
+  // The last entry whose run of eight may prefetch: its partners' entries
+  // are in the list.
+  const std::uint32_t last_prefetch =
+      ahead && pl.entries() >= ahead + 8 ? std::uint32_t(pl.entries()) - ahead - 8 : 0;
   double* spring = components(pl.spring);
   std::uint32_t* bi = b.pair_i.data();
   std::uint32_t* bj = b.pair_j.data();
@@ -116,6 +122,18 @@ std::size_t detail::list_touching_pairs_avx512(PairList& pl, const std::uint32_t
   // Entries e .. e+7 (lanes m): inlined twice, for the whole runs of eight
   // (m a constant: the lanes' tests fold away) and for the last.
   const auto run = [&](std::uint32_t e, __mmask8 m) __attribute__((always_inline)) {
+    if (ahead && e <= last_prefetch) {
+      // A large bed's records are not in cache: the partners' are fetched
+      // for the entries `ahead` on. The rows' own are read in order, which
+      // the hardware prefetches.
+      const std::uint32_t* q = pl.partner.data() + e + ahead;
+      for (int k = 0; k < 8; ++k) {
+        _mm_prefetch(reinterpret_cast<const char*>(place + 4 * std::size_t(q[k])), _MM_HINT_T0);
+        if (records.motion)
+          _mm_prefetch(reinterpret_cast<const char*>(records.motion + 8 * std::size_t(q[k])),
+                       _MM_HINT_T0);
+      }
+    }
     const __m256i jv = _mm256_maskz_loadu_epi32(m, pl.partner.data() + e);
     const __m256i iv = _mm256_maskz_loadu_epi32(m, rows + e);
     __m512d xi, yi, zi, ri, xj, yj, zj, rj;
@@ -183,15 +201,18 @@ void detail::fill_records(const Particles& p, const ParticleRecords& r, std::uin
 namespace {
 
 constexpr std::uint32_t kRowsPerBlock = kParticlesPerBlock;
+/// The beds whose listing prefetches the partners' records, and how far
+/// ahead (entries; 16 to 256 gave the same time at 160 000 spheres).
+constexpr std::uint32_t kPrefetchParticles = 65536, kPrefetchAhead = 64;
 
 [[gnu::noinline]] std::size_t list_touching_pairs([[maybe_unused]] const Particles& p, PairList& pl,
                                                   [[maybe_unused]] const std::uint32_t* rows,
-                                                  [[maybe_unused]] const double* place,
+                                                  [[maybe_unused]] const ParticleRecords& records,
                                                   std::uint32_t i0, std::uint32_t i1, Block& b,
                                                   std::uint32_t* slot, std::uint32_t zero_slot) {
   b.reserve_pairs(pl.row_start[i1] - pl.row_start[i0] + 8);
 #if DEMIX_AVX512_LISTING
-  return detail::list_touching_pairs_avx512(pl, rows, place, i0, i1, b, slot, zero_slot);
+  return detail::list_touching_pairs_avx512(pl, rows, records, i0, i1, b, slot, zero_slot);
 #else
   return detail::list_touching_pairs_scalar(p, pl, i0, i1, b, slot, zero_slot);
 #endif
@@ -490,8 +511,7 @@ BlockStats sum_rows(const Law& law, Particles& p, NeighborSearch& nb, const Wall
   WallList& wl = nb.walls;
   const std::uint32_t entries = pl.row_start[p.size()];  // the zero slot
   BlockStats st;
-  st.pairs =
-      list_touching_pairs(p, pl, nb.entry_rows().data(), records.place, i0, i1, b, slot, entries);
+  st.pairs = list_touching_pairs(p, pl, nb.entry_rows().data(), records, i0, i1, b, slot, entries);
   evaluate_pairs(law, p, st.pairs, dt, b, reactions.from(pl.row_start[i0]), records);
   st.counted_pairs = st.pairs;
   if (counted)
@@ -585,6 +605,11 @@ template <class Law>
 ParticleRecords records_for(ForceWorkspace& ws, std::uint32_t n) {
   ParticleRecords records = DEMIX_AVX512_LISTING ? ws.records(n) : ParticleRecords{};
   if (!kHasOwnPairKernel<Law>) records.motion = nullptr;
+  // Prefetched on large beds only (bench/README.md, "Prefetching the
+  // partners", demix_bench_scale on AMD EPYC): 13 % less time per step at
+  // 160 000 spheres, 1 % at 48 000, none at 16 000, and 1.5 % more at 1 600,
+  // whose records stay in cache.
+  if (n >= kPrefetchParticles) records.prefetch_ahead = kPrefetchAhead;
   return records;
 }
 

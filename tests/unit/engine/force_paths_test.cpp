@@ -81,10 +81,13 @@ TEST(ForcePaths, PairListingAvx512MatchesTheScalarFormBitForBit) {
       const std::size_t nc = detail::list_touching_pairs_scalar(bed.p, scalar_list, i0, i1, a,
                                                                 scalar_slot.data(), entries);
       ForceWorkspace ws;
-      const ParticleRecords records = ws.records(n);
+      ParticleRecords records = ws.records(n);
+      // Every other block with the large beds' prefetches, which read the
+      // partners of entries up to the list's end: hints only, the same lists.
+      records.prefetch_ahead = k % 2 ? 16 : 0;
       detail::fill_records(bed.p, records, 0, n);
       const std::size_t nc_avx = detail::list_touching_pairs_avx512(
-          avx_list, bed.nb.entry_rows().data(), records.place, i0, i1, b, avx_slot.data(), entries);
+          avx_list, bed.nb.entry_rows().data(), records, i0, i1, b, avx_slot.data(), entries);
       ASSERT_EQ(nc_avx, nc) << "rows " << i0 << "-" << i1;
       touching += nc, apart += listed - nc;
       EXPECT_TRUE(same_bits(a.pair_i, b.pair_i, nc));
