@@ -36,7 +36,8 @@ ParticleRecords ForceWorkspace::records(std::size_t n) {
 }
 
 std::size_t ForceWorkspace::memory_bytes() const {
-  std::size_t b = reaction.bytes() + slot.capacity() * 4 + records_.capacity() * sizeof(double);
+  std::size_t b = reaction.bytes() + slot.capacity() * 4 + records_.capacity() * sizeof(double) +
+                  gathered.capacity();
   for (const Block& k : blocks_)
     b += k.pair.bytes() + k.wall.bytes() +
          (k.pair_i.capacity() + k.pair_j.capacity() + k.pair_entry.capacity() +
@@ -51,6 +52,7 @@ void ForceWorkspace::release() {
   reaction = {};
   free_memory(slot);
   free_memory(records_);
+  free_memory(gathered);
 }
 
 void ForceWorkspace::LoopSplit::prepare(int threads) {

@@ -294,6 +294,8 @@ class ForceWorkspace {
     std::vector<double> seconds_;  ///< per thread, this pass
   };
   LoopSplit row_split, gather_split;
+  /// Per block of rows: 1 if the rows' loop gathered its reactions (forces.cpp).
+  std::vector<std::uint8_t> gathered;
 
   /// Which rows' pairs the pass's statistics count (a rank counts the rows
   /// of the particles it owns, parallel/); null: all.

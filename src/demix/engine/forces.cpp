@@ -655,6 +655,9 @@ ForceStats compute(const Law& law, Particles& p, NeighborSearch& nb, const WallS
   // Builds without the AVX-512 listing have no records to fill.
   [[maybe_unused]] const bool fill = !std::exchange(ws.records_current, false);
   cost_blocks(nb, n, blocks, ws.row_split, ws.gather_split);
+  const std::uint32_t* first_reaction_row = nb.first_reaction_rows().data();
+  const bool fuse_gathers = nb.first_reaction_rows().size() == blocks;
+  ws.gathered.resize(blocks);
   ws.row_split.prepare(omp_get_max_threads());
   ws.gather_split.prepare(omp_get_max_threads());
 
@@ -676,14 +679,26 @@ ForceStats compute(const Law& law, Particles& p, NeighborSearch& nb, const WallS
     }
 #endif
     const auto rows_start = std::chrono::steady_clock::now();
-    const std::uint32_t rows_end = ws.row_split.edge(thread + 1, threads);
-    for (std::uint32_t i0 = ws.row_split.edge(thread, threads), i1; i0 < rows_end; i0 = i1) {
+    const std::uint32_t rows_begin = ws.row_split.edge(thread, threads),
+                        rows_end = ws.row_split.edge(thread + 1, threads);
+    for (std::uint32_t i0 = rows_begin, i1; i0 < rows_end; i0 = i1) {
       i1 = block_end(i0, rows_end);
       const BlockStats st =
           sum_rows(law, p, nb, walls, dt, b, reactions, slot, ws.counted_rows, records, i0, i1);
       pairs_seen += st.counted_pairs;
       walls_seen += st.walls;
       deepest = std::max(deepest, st.max_rel);
+      // A whole block whose reactions all come from rows this thread has
+      // just summed gathers them now, while they are in cache: on a large
+      // bed the rows of the cell plane before are out of it by the end of
+      // the loop. The thread with the block's start says whether it did.
+      if (i0 % kRowsPerBlock == 0) {
+        const std::uint32_t blk = i0 / kRowsPerBlock;
+        const bool now = fuse_gathers && i1 == std::min(n, i0 + kRowsPerBlock) &&
+                         first_reaction_row[blk] >= rows_begin;
+        if (now) gather_reactions(p, nb.pairs, reactions, slot, gravity, i0, i1);
+        ws.gathered[blk] = now;
+      }
     }
     ws.row_split.timed(thread, seconds_since(rows_start));
     // Every thread decides alike, from every thread's deepest overlap, whether
@@ -699,14 +714,15 @@ ForceStats compute(const Law& law, Particles& p, NeighborSearch& nb, const WallS
     if (thread == 0) {
       predicted = predict;
     }
-    // Each block's forces are final once the reactions are in: corrected
-    // at once, while in cache (and predicted for the next step). No barrier
-    // of its own: the region's end is the step's last synchronisation.
+    // Each block's forces are final once the reactions are in (gathered
+    // here unless the rows' loop did): corrected at once, while in cache (and predicted for the
+    // next step). No barrier of its own: the region's end is the step's last synchronisation.
     const auto gathers_start = std::chrono::steady_clock::now();
     const std::uint32_t gathers_end = ws.gather_split.edge(thread + 1, threads);
     for (std::uint32_t j0 = ws.gather_split.edge(thread, threads), j1; j0 < gathers_end; j0 = j1) {
       j1 = block_end(j0, gathers_end);
-      gather_reactions(p, nb.pairs, reactions, slot, gravity, j0, j1);
+      if (!ws.gathered[j0 / kRowsPerBlock])
+        gather_reactions(p, nb.pairs, reactions, slot, gravity, j0, j1);
       correct_block(corrector, p, ParticleRange{j0, j1}, predict);
       if (predict) {
         moved2 = std::max(moved2, nb.max_displacement2(p, j0, j1));

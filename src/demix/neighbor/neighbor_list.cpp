@@ -79,6 +79,16 @@ void NeighborSearch::index_entry_rows() {
   for (std::size_t i = 0; i < n; ++i)
     for (std::uint32_t e = pairs.row_start[i]; e < pairs.row_start[i + 1]; ++e)
       entry_row_[e] = std::uint32_t(i);
+  // A particle's first transposed entry (they ascend) is its lowest row.
+  const std::size_t blocks = (n + kParticlesPerBlock - 1) / kParticlesPerBlock;
+  first_reaction_row_.assign(blocks, std::uint32_t(n));
+  if (pairs.col_start.size() != n + 1) return;
+#pragma omp parallel for schedule(static)
+  for (std::size_t b = 0; b < blocks; ++b)
+    for (std::size_t j = b * kParticlesPerBlock; j < std::min(n, (b + 1) * kParticlesPerBlock); ++j)
+      if (pairs.col_start[j] < pairs.col_start[j + 1])
+        first_reaction_row_[b] =
+            std::min(first_reaction_row_[b], entry_row_[pairs.col_entry[pairs.col_start[j]]]);
 }
 
 namespace {

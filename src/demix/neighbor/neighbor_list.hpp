@@ -156,6 +156,11 @@ class NeighborSearch {
   /// The row (first particle) of each pair entry: derived from
   /// pairs.row_start, kept for the force pass.
   const std::vector<std::uint32_t>& entry_rows() const { return entry_row_; }
+  /// For each block of kParticlesPerBlock particles, the first row with a
+  /// pair entry whose partner is in the block (the particle count if none):
+  /// once rows [r, end of the block) are summed, for any r up to it, the
+  /// block's reactions are all in. Derived with entry_rows().
+  const std::vector<std::uint32_t>& first_reaction_rows() const { return first_reaction_row_; }
 
  private:
   struct Grid;  ///< the cells of a rebuild (neighbor_list.cpp)
@@ -212,8 +217,9 @@ class NeighborSearch {
   RankShare* share_ = nullptr;  ///< during a rebuild with a share
   bool built_ = false;
   std::uint64_t rebuilds_ = 0;
+  /// entry_row_ and first_reaction_row_ from the lists.
   void index_entry_rows();
-  std::vector<std::uint32_t> entry_row_;
+  std::vector<std::uint32_t> entry_row_, first_reaction_row_;
   std::vector<Vec3> x_ref_;        ///< positions at the last build
   std::vector<Vec3> body_ref_;     ///< body offsets at the last build
   std::vector<double> angle_ref_;  ///< rotating bodies' angles at the last build, rad

@@ -86,6 +86,27 @@ TEST(NeighborList, PairsAndWallsMatchBruteForce) {
   }
 }
 
+TEST(NeighborList, FirstReactionRowOfEachBlockIsItsLowestRowWithAPartnerInIt) {
+  Particles p = random_particles(700, 4);
+  NeighborSearch nb(0.002);
+  nb.rebuild(p, box_with_bar());
+  const std::uint32_t n = std::uint32_t(p.size()),
+                      blocks = (n + kParticlesPerBlock - 1) / kParticlesPerBlock;
+  std::vector<std::uint32_t> lowest(blocks, n);
+  for (std::uint32_t i = 0; i < n; ++i)
+    for (std::uint32_t e = nb.pairs.row_start[i]; e < nb.pairs.row_start[i + 1]; ++e) {
+      std::uint32_t& l = lowest[nb.pairs.partner[e] / kParticlesPerBlock];
+      l = std::min(l, i);
+    }
+  EXPECT_EQ(nb.first_reaction_rows(), lowest);
+  // The force pass gathers a block early only from rows below it: some
+  // blocks' reactions start rows before them, in the blocks before.
+  std::size_t from_before = 0;
+  for (std::uint32_t b = 0; b < blocks; ++b)
+    from_before += lowest[b] < b * kParticlesPerBlock;
+  EXPECT_GT(from_before, blocks / 2);
+}
+
 TEST(NeighborList, StaysValidWhileParticlesMoveLessThanHalfTheSkin) {
   Particles p = random_particles(500, 7);
   const WallSet walls = box_with_bar();
