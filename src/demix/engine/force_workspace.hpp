@@ -217,6 +217,14 @@ struct ParticleRecords {
   std::uint32_t prefetch_ahead = 0;
 };
 
+/// A large bed, for the force pass: its records and reactions do not stay in
+/// cache from one of the pass's loops to the next. Its listing prefetches
+/// the partners' records, and its rows' loop gathers the reactions of the
+/// blocks it can (engine/forces.cpp; bench/README.md, "Large beds"). On
+/// smaller beds neither gains: at 1 600 spheres the prefetches cost 1.5 %,
+/// and the early gathers change nothing measurable on one or two threads.
+inline constexpr std::uint32_t kLargeBedParticles = 65536;
+
 /// Scratch of the force pass, kept from step to step so that the step loop
 /// does not allocate once it has warmed up. It holds nothing a checkpoint
 /// needs: every pass overwrites what it reads.
@@ -296,6 +304,9 @@ class ForceWorkspace {
   LoopSplit row_split, gather_split;
   /// Per block of rows: 1 if the rows' loop gathered its reactions (forces.cpp).
   std::vector<std::uint8_t> gathered;
+  /// The particle count from which the pass takes the large bed's paths
+  /// (kLargeBedParticles; tests lower it).
+  std::uint32_t large_bed_particles = kLargeBedParticles;
 
   /// Which rows' pairs the pass's statistics count (a rank counts the rows
   /// of the particles it owns, parallel/); null: all.

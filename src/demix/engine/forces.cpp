@@ -201,9 +201,9 @@ void detail::fill_records(const Particles& p, const ParticleRecords& r, std::uin
 namespace {
 
 constexpr std::uint32_t kRowsPerBlock = kParticlesPerBlock;
-/// The beds whose listing prefetches the partners' records, and how far
-/// ahead (entries; 16 to 256 gave the same time at 160 000 spheres).
-constexpr std::uint32_t kPrefetchParticles = 65536, kPrefetchAhead = 64;
+/// How far ahead a large bed's listing prefetches the partners' records
+/// (entries; 16 to 256 gave the same time at 160 000 spheres).
+constexpr std::uint32_t kPrefetchAhead = 64;
 
 [[gnu::noinline]] std::size_t list_touching_pairs([[maybe_unused]] const Particles& p, PairList& pl,
                                                   [[maybe_unused]] const std::uint32_t* rows,
@@ -605,11 +605,9 @@ template <class Law>
 ParticleRecords records_for(ForceWorkspace& ws, std::uint32_t n) {
   ParticleRecords records = DEMIX_AVX512_LISTING ? ws.records(n) : ParticleRecords{};
   if (!kHasOwnPairKernel<Law>) records.motion = nullptr;
-  // Prefetched on large beds only (bench/README.md, "Prefetching the
-  // partners", demix_bench_scale on AMD EPYC): 13 % less time per step at
-  // 160 000 spheres, 1 % at 48 000, none at 16 000, and 1.5 % more at 1 600,
-  // whose records stay in cache.
-  if (n >= kPrefetchParticles) records.prefetch_ahead = kPrefetchAhead;
+  // demix_bench_scale on AMD EPYC: 14 % less time per step at 160 000
+  // spheres, 1 % at 48 000, none at 16 000, 1.5 % more at 1 600.
+  if (n >= ws.large_bed_particles) records.prefetch_ahead = kPrefetchAhead;
   return records;
 }
 
@@ -656,8 +654,9 @@ ForceStats compute(const Law& law, Particles& p, NeighborSearch& nb, const WallS
   [[maybe_unused]] const bool fill = !std::exchange(ws.records_current, false);
   cost_blocks(nb, n, blocks, ws.row_split, ws.gather_split);
   const std::uint32_t* first_reaction_row = nb.first_reaction_rows().data();
-  const bool fuse_gathers = nb.first_reaction_rows().size() == blocks;
-  ws.gathered.resize(blocks);
+  const bool fuse_gathers =
+      n >= ws.large_bed_particles && nb.first_reaction_rows().size() == blocks;
+  if (fuse_gathers) ws.gathered.resize(blocks);
   ws.row_split.prepare(omp_get_max_threads());
   ws.gather_split.prepare(omp_get_max_threads());
 
@@ -692,10 +691,10 @@ ForceStats compute(const Law& law, Particles& p, NeighborSearch& nb, const WallS
       // just summed gathers them now, while they are in cache: on a large
       // bed the rows of the cell plane before are out of it by the end of
       // the loop. The thread with the block's start says whether it did.
-      if (i0 % kRowsPerBlock == 0) {
+      if (fuse_gathers && i0 % kRowsPerBlock == 0) {
         const std::uint32_t blk = i0 / kRowsPerBlock;
-        const bool now = fuse_gathers && i1 == std::min(n, i0 + kRowsPerBlock) &&
-                         first_reaction_row[blk] >= rows_begin;
+        const bool now =
+            i1 == std::min(n, i0 + kRowsPerBlock) && first_reaction_row[blk] >= rows_begin;
         if (now) gather_reactions(p, nb.pairs, reactions, slot, gravity, i0, i1);
         ws.gathered[blk] = now;
       }
@@ -721,7 +720,7 @@ ForceStats compute(const Law& law, Particles& p, NeighborSearch& nb, const WallS
     const std::uint32_t gathers_end = ws.gather_split.edge(thread + 1, threads);
     for (std::uint32_t j0 = ws.gather_split.edge(thread, threads), j1; j0 < gathers_end; j0 = j1) {
       j1 = block_end(j0, gathers_end);
-      if (!ws.gathered[j0 / kRowsPerBlock])
+      if (!fuse_gathers || !ws.gathered[j0 / kRowsPerBlock])
         gather_reactions(p, nb.pairs, reactions, slot, gravity, j0, j1);
       correct_block(corrector, p, ParticleRange{j0, j1}, predict);
       if (predict) {

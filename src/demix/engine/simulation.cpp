@@ -17,6 +17,7 @@ Simulation::Simulation(Particles particles, WallSet walls, SimulationConfig conf
       config_(std::move(config)),
       integrator_(make_integrator(config_.integrator, config_.dt)),
       neighbors_(config_.skin) {
+  workspace_.large_bed_particles = config_.large_bed_particles;
   std::visit([this](const auto& integrator) { start_with(integrator); }, integrator_);
 }
 
@@ -25,7 +26,9 @@ Simulation::Simulation(WallSet walls, SimulationConfig config, RankDomain& domai
       config_(std::move(config)),
       integrator_(make_integrator(config_.integrator, config_.dt)),
       neighbors_(config_.skin),
-      domain_(&domain) {}
+      domain_(&domain) {
+  workspace_.large_bed_particles = config_.large_bed_particles;
+}
 
 void Simulation::attach(RemoteRanks* ranks) {
   ranks_ = ranks;

@@ -32,6 +32,9 @@ struct SimulationConfig {
   IntegratorKind integrator = IntegratorKind::kGear6;
   double skin = 1e-3;  ///< neighbour-list skin, m
   contact::ContactLaw law;
+  /// From this many particles on, the force pass takes a large bed's paths
+  /// (ForceWorkspace::large_bed_particles): the same bits, other speeds.
+  std::uint32_t large_bed_particles = kLargeBedParticles;
 };
 
 class Simulation {

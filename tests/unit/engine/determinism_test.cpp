@@ -83,16 +83,9 @@ bool same_bits(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
 }
 
-void expect_identical_across_threads(IntegratorKind integrator, const contact::ContactLaw& law) {
-  const SimulationConfig config = test::busy_config(integrator, law);
-  const Final one = run(1, config);
-  EXPECT_GT(one.rebuilds, 2u) << "the test should rebuild the lists several times";
-  EXPECT_GT(one.stats.pair_contacts, 400u);
-  EXPECT_GT(one.stats.wall_contacts, 30u);
-  EXPECT_GT(one.body_contacts, 1000u) << "the bar should push into the spheres";
-  EXPECT_LT(one.stats.max_relative_overlap, 0.1) << "a sane state, not a blow-up";
-  // 2 and 3 threads throughout; 0: the count changing every 7 steps
-  // (2, 3, 1, 2, ...), across rebuilds.
+/// Every thread count's run (2 and 3 threads throughout; 0: the count
+/// changing every 7 steps, 2, 3, 1, 2, ..., across rebuilds) gives `one`.
+void expect_threads_give(const Final& one, const SimulationConfig& config) {
   for (int threads : {2, 3, 0}) {
     const Final other = threads ? run(threads, config)
                                 : run_with([](int k) { return 1 + (k / 7 + 1) % 3; }, config);
@@ -105,6 +98,17 @@ void expect_identical_across_threads(IntegratorKind integrator, const contact::C
     EXPECT_EQ(other.stats.wall_contacts, one.stats.wall_contacts);
     EXPECT_EQ(other.stats.max_relative_overlap, one.stats.max_relative_overlap);
   }
+}
+
+void expect_identical_across_threads(IntegratorKind integrator, const contact::ContactLaw& law) {
+  const SimulationConfig config = test::busy_config(integrator, law);
+  const Final one = run(1, config);
+  EXPECT_GT(one.rebuilds, 2u) << "the test should rebuild the lists several times";
+  EXPECT_GT(one.stats.pair_contacts, 400u);
+  EXPECT_GT(one.stats.wall_contacts, 30u);
+  EXPECT_GT(one.body_contacts, 1000u) << "the bar should push into the spheres";
+  EXPECT_LT(one.stats.max_relative_overlap, 0.1) << "a sane state, not a blow-up";
+  expect_threads_give(one, config);
 }
 
 TEST(Determinism, Gear6PaperSameBitsForOneTwoThreeThreads) {
@@ -135,6 +139,22 @@ TEST(Determinism, Gear6HertzMindlinSameBitsForOneTwoThreeThreads) {
 TEST(Determinism, VerletHertzMindlinSameBitsForOneTwoThreeThreads) {
   expect_identical_across_threads(
       IntegratorKind::kVerlet, test::hertz_mindlin_law(test::sampling_of(IntegratorKind::kVerlet)));
+}
+
+TEST(Determinism, LargeBedPathsGiveTheSmallBedsBits) {
+  // A large bed's force pass (the partners' records prefetched, blocks
+  // gathered in the rows' loop), here from the first particle on, on 1, 2
+  // and 3 threads: the bits of the small bed's pass on one thread.
+  SimulationConfig config = test::busy_config(
+      IntegratorKind::kGear6, test::paper_law(test::sampling_of(IntegratorKind::kGear6)));
+  const Final small = run(1, config);
+  ASSERT_GT(small.rebuilds, 2u);
+  config.large_bed_particles = 0;
+  const Final large = run(1, config);
+  EXPECT_EQ(large.csv, small.csv);
+  EXPECT_TRUE(same_bits(large.pair_springs, small.pair_springs));
+  EXPECT_TRUE(same_bits(large.wall_springs, small.wall_springs));
+  expect_threads_give(small, config);
 }
 
 /// The same run in runs of advance() (the next step predicted inside the
