@@ -714,8 +714,9 @@ ForceStats compute(const Law& law, Particles& p, NeighborSearch& nb, const WallS
       predicted = predict;
     }
     // Each block's forces are final once the reactions are in (gathered
-    // here unless the rows' loop did): corrected at once, while in cache (and predicted for the
-    // next step). No barrier of its own: the region's end is the step's last synchronisation.
+    // here unless the rows' loop did): corrected at once, while in cache
+    // (and predicted for the next step). No barrier of its own: the
+    // region's end is the step's last synchronisation.
     const auto gathers_start = std::chrono::steady_clock::now();
     const std::uint32_t gathers_end = ws.gather_split.edge(thread + 1, threads);
     for (std::uint32_t j0 = ws.gather_split.edge(thread, threads), j1; j0 < gathers_end; j0 = j1) {

@@ -193,9 +193,10 @@ struct NoCorrection {
 /// list) by the thread owning its first particle, which adds the force to its
 /// own particle and stores the reaction in the pair's slot; a second pass
 /// gathers the reactions of each particle in the fixed order of the
-/// transposed list. A block of particles whose reactions all come from rows
-/// its thread has summed is gathered in the rows' loop, right after its own
-/// rows (the reactions still in cache); the others in the second pass.
+/// transposed list. On a large bed (kLargeBedParticles), a block of
+/// particles whose reactions all come from rows its thread has summed is
+/// gathered in the rows' loop, right after its own rows (the reactions
+/// still in cache); the others in the second pass.
 /// The force on i is summed in the same order for any number of threads: its
 /// own row (ascending j), its walls (ascending element), the reactions
 /// (ascending entry), gravity.

@@ -36,10 +36,10 @@ std::size_t list_touching_pairs_scalar(const Particles& p, PairList& pl, std::ui
 /// same operations in the same order, so the same pairs and values): the
 /// entries of the block are taken in runs of eight whatever their rows, the
 /// touching ones compressed into the lists. rows[e] is the row of entry e
-/// (NeighborSearch::entry_rows()); records the particles' records
-/// (ParticleRecords, fill_records()): the listing reads their places, and
-/// prefetches the places and motions of the partners of the entries
-/// records.prefetch_ahead on, for itself and the law's kernel.
+/// (NeighborSearch::entry_rows()). From the particles' records
+/// (ParticleRecords, fill_records()) the listing reads the places; if
+/// records.prefetch_ahead is set, it also prefetches the places and motions
+/// of the partners that many entries ahead, for itself and the law's kernel.
 std::size_t list_touching_pairs_avx512(PairList& pl, const std::uint32_t* rows,
                                        const ParticleRecords& records, std::uint32_t i0,
                                        std::uint32_t i1, ForceWorkspace::Block& b,
