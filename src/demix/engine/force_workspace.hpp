@@ -307,6 +307,8 @@ class ForceWorkspace {
   /// The particle count from which the pass takes the large bed's paths
   /// (kLargeBedParticles; tests lower it).
   std::uint32_t large_bed_particles = kLargeBedParticles;
+  /// Whether a pass over n particles takes them.
+  bool large_bed(std::size_t n) const { return n >= large_bed_particles; }
 
   /// Which rows' pairs the pass's statistics count (a rank counts the rows
   /// of the particles it owns, parallel/); null: all.

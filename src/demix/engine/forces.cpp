@@ -99,8 +99,8 @@ std::size_t detail::list_touching_pairs_avx512(PairList& pl, const std::uint32_t
   const std::uint32_t e0 = pl.row_start[i0], e1 = pl.row_start[i1];
   const double* place = records.place;
   const std::uint32_t ahead = records.prefetch_ahead;
-  // The last entry whose run of eight may prefetch: its partners' entries
-  // are in the list.
+  // The last entry whose run of eight may prefetch: the run `ahead`
+  // entries on from it still lies in the list.
   const std::uint32_t last_prefetch =
       ahead && pl.entries() >= ahead + 8 ? std::uint32_t(pl.entries()) - ahead - 8 : 0;
   double* spring = components(pl.spring);
@@ -605,9 +605,7 @@ template <class Law>
 ParticleRecords records_for(ForceWorkspace& ws, std::uint32_t n) {
   ParticleRecords records = DEMIX_AVX512_LISTING ? ws.records(n) : ParticleRecords{};
   if (!kHasOwnPairKernel<Law>) records.motion = nullptr;
-  // demix_bench_scale on AMD EPYC: 14 % less time per step at 160 000
-  // spheres, 1 % at 48 000, none at 16 000, 1.5 % more at 1 600.
-  if (n >= ws.large_bed_particles) records.prefetch_ahead = kPrefetchAhead;
+  if (ws.large_bed(n)) records.prefetch_ahead = kPrefetchAhead;
   return records;
 }
 
@@ -654,8 +652,7 @@ ForceStats compute(const Law& law, Particles& p, NeighborSearch& nb, const WallS
   [[maybe_unused]] const bool fill = !std::exchange(ws.records_current, false);
   cost_blocks(nb, n, blocks, ws.row_split, ws.gather_split);
   const std::uint32_t* first_reaction_row = nb.first_reaction_rows().data();
-  const bool fuse_gathers =
-      n >= ws.large_bed_particles && nb.first_reaction_rows().size() == blocks;
+  const bool fuse_gathers = ws.large_bed(n) && nb.first_reaction_rows().size() == blocks;
   if (fuse_gathers) ws.gathered.resize(blocks);
   ws.row_split.prepare(omp_get_max_threads());
   ws.gather_split.prepare(omp_get_max_threads());
