@@ -99,10 +99,11 @@ std::size_t detail::list_touching_pairs_avx512(PairList& pl, const std::uint32_t
   const std::uint32_t e0 = pl.row_start[i0], e1 = pl.row_start[i1];
   const double* place = records.place;
   const std::uint32_t ahead = records.prefetch_ahead;
-  // The last entry whose run of eight may prefetch: the run `ahead`
-  // entries on from it still lies in the list.
-  const std::uint32_t last_prefetch =
-      ahead && pl.entries() >= ahead + 8 ? std::uint32_t(pl.entries()) - ahead - 8 : 0;
+  // The runs of eight that start below prefetch_end prefetch: the run
+  // `ahead` entries on from theirs still lies in the list. None without
+  // `ahead`, or on a list shorter than ahead + 8 entries.
+  const std::uint32_t prefetch_end =
+      ahead && pl.entries() >= ahead + 8 ? std::uint32_t(pl.entries()) - ahead - 7 : 0;
   double* spring = components(pl.spring);
   std::uint32_t* bi = b.pair_i.data();
   std::uint32_t* bj = b.pair_j.data();
@@ -122,7 +123,7 @@ std::size_t detail::list_touching_pairs_avx512(PairList& pl, const std::uint32_t
   // Entries e .. e+7 (lanes m): inlined twice, for the whole runs of eight
   // (m a constant: the lanes' tests fold away) and for the last.
   const auto run = [&](std::uint32_t e, __mmask8 m) __attribute__((always_inline)) {
-    if (ahead && e <= last_prefetch) {
+    if (e < prefetch_end) {
       // A large bed's records are not in cache: the partners' are fetched
       // for the entries `ahead` on. The rows' own are read in order, which
       // the hardware prefetches.
